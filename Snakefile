@@ -1,0 +1,39 @@
+# rotorstudy pipeline: `snakemake --cores 2` builds the study in config/config.yaml,
+# `snakemake --cores 2 --configfile config/ci.yaml` the reduced grid. Stages: trim (more to come).
+import os
+import sys
+
+# Import rotorstudy from this checkout, here and in the jobs' scripts, even without `pip install`.
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    p for p in (workflow.basedir, os.environ.get("PYTHONPATH")) if p
+)
+sys.path.insert(0, workflow.basedir)
+
+from rotorstudy.config import trim_slice, validate_config
+from rotorstudy.errors import ConfigError
+
+
+configfile: "config/config.yaml"
+
+
+# A --configfile given on the command line replaces config/config.yaml instead of being merged
+# into it (Snakemake's default would keep config.yaml's flights in a reduced grid); --config
+# key=value overrides still apply on top.
+if workflow.config_settings.configfiles:
+    config.clear()
+    config.update(workflow.config_settings.overwrite_config)
+
+try:
+    validate_config(config)
+except ConfigError as err:
+    sys.exit(f"rotorstudy: {err}")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/trim.smk"
+
+
+rule all:
+    input:
+        expand("results/trim/{flight}.nc", flight=config["flights"]),
+    default_target: True

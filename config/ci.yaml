@@ -1,0 +1,21 @@
+# The reduced grid that CI runs end to end (`snakemake --cores 2 --configfile config/ci.yaml`).
+# A complete configuration on its own (same keys as config/config.yaml, documented with units in
+# config/README.md); for now it has the study's two flight conditions.
+aircraft: config/aircraft/bo105.yaml
+
+flights:
+  hover:
+    speed_kt: 0.0
+    flight_path_deg: 0.0
+    sideslip_deg: 0.0
+  v60:
+    speed_kt: 60.0
+    flight_path_deg: 0.0
+    sideslip_deg: 0.0
+
+trim:
+  n_azimuth: 8          # azimuth samples per blade passage for the harmonic-balance average
+  tolerance: 1.0e-11    # scaled residual norm
+  max_iterations: 50
+  periodic: true        # also compute the periodic trim of M4
+  periodic_steps: 48    # RK4 steps per blade passage in the periodic trim

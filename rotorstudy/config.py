@@ -1,0 +1,426 @@
+"""Load and validate the study configuration; hash it for provenance.
+
+The configuration is a YAML mapping (``config/config.yaml``, ``config/ci.yaml``) described by the
+JSON schema ``workflow/schemas/config.schema.yaml`` and documented key by key in
+``config/README.md``. :func:`validate_config` checks it against that schema (Draft 2020-12), plus
+what a schema cannot express, and reports every problem at once in one :class:`ConfigError`, one
+line per problem, each naming the dotted key path, the offending value and what is allowed::
+
+    flights.v60.speed_kt: got -5.0; allowed: a number >= 0 and <= 200 (true airspeed [kt])
+
+Relative paths in the configuration (``aircraft``) are relative to the working directory, which is
+the repository root when Snakemake runs.
+"""
+import copy
+import functools
+import hashlib
+import json
+import math
+import re
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from rotorstudy.errors import ConfigError
+
+SCHEMA_PATH = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+
+_MAX_VALUE_CHARS = 60
+_PLAIN_KEY = re.compile(r"[^\s.\[\]'\"]+")
+
+
+# --------------------------------------------------------------------------------------------
+# reading
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A SafeLoader that refuses duplicate keys (plain PyYAML keeps the last one silently)."""
+
+
+def _construct_unique_mapping(loader, node, deep=False):
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            hash(key)
+        except TypeError:
+            continue  # SafeLoader's own check reports unhashable keys
+        if key in seen:
+            raise ConfigError(
+                f"duplicate key {key!r} (line {seen[key] + 1} and line "
+                f"{key_node.start_mark.line + 1}); each key may appear once per mapping"
+            )
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping
+)
+
+
+def _read_yaml(path):
+    """Parse one YAML file, turning every failure into a :class:`ConfigError`."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: configuration file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: cannot read configuration file ({exc})") from exc
+    try:
+        return yaml.load(text, Loader=_UniqueKeyLoader)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
+
+
+def load_config(path_or_dict, base_dir=None):
+    """Read (if given a path) and validate a study configuration.
+
+    Parameters
+    ----------
+    path_or_dict : str, os.PathLike or dict
+        Path of a YAML configuration file, or an already parsed configuration (which is copied,
+        not modified).
+    base_dir : str or os.PathLike, optional
+        Directory that relative paths inside the configuration are resolved against. Default:
+        the current working directory.
+
+    Returns
+    -------
+    dict
+        The validated configuration.
+
+    Raises
+    ------
+    ConfigError
+        If the file is missing, is not YAML, has a duplicate key, or the configuration is invalid.
+    """
+    if isinstance(path_or_dict, dict):
+        cfg = copy.deepcopy(path_or_dict)
+        source = None
+    else:
+        cfg = _read_yaml(path_or_dict)
+        source = str(path_or_dict)
+    try:
+        return validate_config(cfg, base_dir=base_dir)
+    except ConfigError as exc:
+        if source is None:
+            raise
+        raise ConfigError(f"{source}: {exc}") from None
+
+
+# --------------------------------------------------------------------------------------------
+# validation
+
+
+def _strict_integer(checker, instance):
+    # jsonschema counts 8.0 as an integer; range(), array shapes and numba do not.
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+_Validator = jsonschema.validators.extend(
+    jsonschema.Draft202012Validator,
+    type_checker=jsonschema.Draft202012Validator.TYPE_CHECKER.redefine(
+        "integer", _strict_integer
+    ),
+)
+
+
+@functools.lru_cache(maxsize=1)
+def load_schema():
+    """Return the configuration schema (``workflow/schemas/config.schema.yaml``), checked.
+
+    Returns
+    -------
+    dict
+        The schema as a mapping.
+    """
+    try:
+        schema = yaml.safe_load(SCHEMA_PATH.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RuntimeError(
+            f"configuration schema not found at {SCHEMA_PATH}; rotorstudy must be installed "
+            "from a checkout with `pip install -e .`"
+        ) from None
+    _Validator.check_schema(schema)
+    return schema
+
+
+def _format_path(parts):
+    """Dotted key path, list items as ``[i]``; ``(top level)`` for the root.
+
+    Keys that would make the path ambiguous or unreadable (empty, with spaces, dots, brackets or
+    control characters) are quoted.
+    """
+    text = ""
+    for part in parts:
+        if isinstance(part, int):
+            text += f"[{part}]"
+            continue
+        part = str(part)
+        if not (part.isprintable() and _PLAIN_KEY.fullmatch(part)):
+            part = repr(part)
+        text += ("." if text else "") + part
+    return text or "(top level)"
+
+
+def _format_value(value):
+    text = repr(value)
+    if len(text) > _MAX_VALUE_CHARS:
+        text = text[: _MAX_VALUE_CHARS - 3] + "..."
+    return text
+
+
+_TYPE_WORDS = {
+    "integer": "an integer",
+    "number": "a number",
+    "boolean": "true or false",
+    "string": "a string",
+    "object": "a mapping",
+    "array": "a list",
+    "null": "null",
+}
+
+
+def _resolve(schema, root):
+    """Merge a local ``$ref`` into the schema that holds it (siblings win)."""
+    ref = schema.get("$ref")
+    if not ref:
+        return schema
+    target = root
+    for part in ref.removeprefix("#/").split("/"):
+        target = target[part]
+    merged = dict(_resolve(target, root))
+    merged.update({k: v for k, v in schema.items() if k != "$ref"})
+    return merged
+
+
+def _allowed(schema, root):
+    """Describe in words what ``schema`` allows, e.g. ``an integer >= 2``."""
+    schema = _resolve(schema, root)
+    if "enum" in schema:
+        return "one of: " + ", ".join(repr(v) for v in schema["enum"])
+    if "const" in schema:
+        return f"exactly {schema['const']!r}"
+    kind = schema.get("type")
+    kinds = kind if isinstance(kind, list) else [kind] if kind else []
+    words = " or ".join(_TYPE_WORDS.get(k, k) for k in kinds) or "a value"
+    limits = []
+    for key, op in (
+        ("minimum", ">="),
+        ("exclusiveMinimum", ">"),
+        ("maximum", "<="),
+        ("exclusiveMaximum", "<"),
+    ):
+        if key in schema:
+            limits.append(f"{op} {schema[key]}")
+    if limits:
+        words += " " + " and ".join(limits)
+    if "pattern" in schema:
+        words += f" matching {schema['pattern']}"
+    if schema.get("minLength") == 1:
+        words = "a non-empty string" if words == "a string" else words + " (non-empty)"
+    if "minProperties" in schema:
+        words += f" with at least {schema['minProperties']} entr" + (
+            "y" if schema["minProperties"] == 1 else "ies"
+        )
+    return words
+
+
+def _schema_at(schema_path, root):
+    """The subschema a jsonschema ``schema_path`` leads to, ``$ref`` steps resolved."""
+    node = root
+    for part in schema_path:
+        node = _resolve(node, root) if part == "$ref" else node[part]
+    return node
+
+
+def _error_lines(error, root):
+    """One or more user-facing lines for one jsonschema error."""
+    path = list(error.absolute_path)
+    schema = error.schema
+    keyword = error.validator
+    parent_path = list(error.absolute_schema_path)[:-1]
+
+    if keyword == "required":
+        missing = [k for k in schema["required"] if k not in error.instance]
+        lines = []
+        for key in missing:
+            prop = schema.get("properties", {}).get(key, {})
+            what = _allowed(prop, root) if prop else "a value"
+            desc = _resolve(prop, root).get("description") if prop else None
+            lines.append(
+                f"{_format_path(path + [key])}: missing; required, {what}"
+                + (f" ({desc})" if desc else "")
+            )
+        return lines
+
+    if keyword == "additionalProperties":
+        known = sorted(schema.get("properties", {}))
+        extra = [k for k in error.instance if k not in known]
+        return [
+            f"{_format_path(path + [key])}: unknown key; allowed keys here: "
+            + (", ".join(known) if known else "none")
+            for key in extra
+        ]
+
+    if "propertyNames" in error.absolute_schema_path:
+        # error.instance is the offending key itself; the path stops at its mapping
+        name = error.instance
+        return [
+            f"{_format_path(path + [name])}: invalid name {_format_value(name)}; "
+            f"allowed: {_allowed(schema, root)} ({schema.get('description', 'a name')})"
+        ]
+
+    # the schema holding the failed keyword, with the description of the key it belongs to
+    where = _resolve(_schema_at(parent_path, root), root)
+    desc = where.get("description")
+    return [
+        f"{_format_path(path)}: got {_format_value(error.instance)}; allowed: "
+        f"{_allowed(where, root)}" + (f" ({desc})" if desc else "")
+    ]
+
+
+def _structural_problems(value, path=()):
+    """Problems the schema cannot see: non-string keys and non-finite numbers, anywhere."""
+    problems = []
+    if isinstance(value, dict):
+        for key, item in value.items():
+            if not isinstance(key, str):
+                problems.append(
+                    f"{_format_path(list(path) + [str(key)])}: key {_format_value(key)} is of type "
+                    f"{type(key).__name__}; allowed: string keys only (quote it in YAML)"
+                )
+                continue
+            problems.extend(_structural_problems(item, path + (key,)))
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            problems.extend(_structural_problems(item, path + (i,)))
+    elif isinstance(value, float) and not math.isfinite(value):
+        problems.append(
+            f"{_format_path(list(path))}: got {value!r}; allowed: finite numbers only"
+        )
+    return problems
+
+
+def _file_problems(cfg, base_dir):
+    """Checks outside the schema on an otherwise valid configuration: referenced files exist."""
+    problems = []
+    aircraft = cfg["aircraft"]
+    path = Path(aircraft)
+    if not path.is_absolute():
+        path = Path(base_dir) / path
+    try:
+        ok = path.is_file()
+    except (OSError, ValueError):  # e.g. a NUL byte or an over-long name
+        ok = False
+    if not ok:
+        problems.append(
+            f"aircraft: got {_format_value(aircraft)}; allowed: the path of an existing aircraft "
+            f"YAML file (looked for {str(path)!r})"
+        )
+    return problems
+
+
+def validate_config(cfg, base_dir=None):
+    """Check a study configuration against the schema and the checks it cannot express.
+
+    Parameters
+    ----------
+    cfg : dict
+        Parsed configuration (as from ``yaml.safe_load`` or Snakemake's ``config``). Not modified.
+    base_dir : str or os.PathLike, optional
+        Directory that relative paths (``aircraft``) are resolved against. Default: the current
+        working directory.
+
+    Returns
+    -------
+    dict
+        ``cfg`` itself, so that ``cfg = validate_config(cfg)`` reads naturally.
+
+    Raises
+    ------
+    ConfigError
+        Listing every problem found, one line each: dotted key path, offending value, what is
+        allowed. Unknown keys are errors at every level.
+    """
+    root = load_schema()
+    problems = _structural_problems(cfg)
+    if not problems:
+        errors = sorted(
+            _Validator(root).iter_errors(cfg),
+            key=lambda e: [str(p) for p in e.absolute_path],
+        )
+        for error in errors:
+            problems.extend(_error_lines(error, root))
+        if not problems:
+            problems.extend(_file_problems(cfg, base_dir or Path.cwd()))
+    if problems:
+        head = "invalid configuration" if len(problems) == 1 else (
+            f"invalid configuration ({len(problems)} problems)"
+        )
+        raise ConfigError(head + ":\n  " + "\n  ".join(problems))
+    return cfg
+
+
+# --------------------------------------------------------------------------------------------
+# slices and hashing
+
+
+def trim_slice(cfg, flight):
+    """The part of the configuration the trim stage of ``flight`` depends on.
+
+    Used as the trim rule's ``params`` (so Snakemake reruns exactly the trims whose inputs
+    changed) and as the configuration whose hash goes into ``results/trim/{flight}.nc``. It has
+    the shape of a full configuration, with one flight.
+
+    Parameters
+    ----------
+    cfg : dict
+        Validated configuration.
+    flight : str
+        Name of a flight condition in ``cfg["flights"]``.
+
+    Returns
+    -------
+    dict
+        ``{"aircraft": ..., "flights": {flight: ...}, "trim": ...}``, a deep copy.
+
+    Raises
+    ------
+    ConfigError
+        If ``flight`` is not a configured flight condition.
+    """
+    try:
+        conditions = cfg["flights"][flight]
+    except KeyError:
+        raise ConfigError(
+            f"flights.{flight}: no such flight condition; configured: "
+            + ", ".join(cfg.get("flights", {}))
+        ) from None
+    return copy.deepcopy(
+        {"aircraft": cfg["aircraft"], "flights": {flight: conditions}, "trim": cfg["trim"]}
+    )
+
+
+def config_hash(cfg):
+    """Short fingerprint of a configuration, for provenance.
+
+    Parameters
+    ----------
+    cfg : dict
+        Configuration (any JSON-serialisable mapping).
+
+    Returns
+    -------
+    str
+        First 16 hex digits of the SHA-256 of the canonical JSON form (sorted keys, no
+        whitespace). Key order does not matter; ``60`` and ``60.0`` hash differently.
+    """
+    text = json.dumps(cfg, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                      allow_nan=False)
+    return hashlib.sha256(text.encode("ascii")).hexdigest()[:16]

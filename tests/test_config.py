@@ -1,0 +1,287 @@
+"""Configuration loading and validation: every bad input is a ConfigError naming its key."""
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from rotorstudy.config import (
+    config_hash,
+    load_config,
+    load_schema,
+    trim_slice,
+    validate_config,
+)
+from rotorstudy.errors import ConfigError
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG_FILES = [REPO / "config" / "config.yaml", REPO / "config" / "ci.yaml"]
+
+
+@pytest.fixture(scope="module")
+def valid():
+    """A valid configuration (config/config.yaml), as parsed YAML."""
+    return yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+
+def check(cfg):
+    return validate_config(cfg, base_dir=REPO)
+
+
+@pytest.mark.parametrize("path", CONFIG_FILES, ids=lambda p: p.name)
+def test_shipped_configs_are_valid(path):
+    cfg = load_config(path, base_dir=REPO)
+    assert set(cfg["flights"]) == {"hover", "v60"}
+
+
+def test_schema_is_a_valid_draft_2020_12_schema():
+    assert load_schema()["$schema"].endswith("2020-12/schema")
+
+
+def _set(*keys, value):
+    def mutate(cfg):
+        node = cfg
+        for key in keys[:-1]:
+            node = node[key]
+        node[keys[-1]] = value
+    return mutate
+
+
+def _delete(*keys):
+    def mutate(cfg):
+        node = cfg
+        for key in keys[:-1]:
+            node = node[key]
+        del node[keys[-1]]
+    return mutate
+
+
+def _add_flight(name):
+    def mutate(cfg):
+        cfg["flights"][name] = dict(cfg["flights"]["hover"])
+    return mutate
+
+
+# (id, mutation, key path the message must name, a word from what is allowed)
+INVALID = [
+    ("unknown top-level key", _set("solver", value={}), "solver", "unknown key"),
+    ("unknown flight key", _set("flights", "v60", "altitude_m", value=100.0),
+     "flights.v60.altitude_m", "speed_kt"),
+    ("unknown trim key", _set("trim", "tol", value=1e-9), "trim.tol", "tolerance"),
+    ("negative speed", _set("flights", "v60", "speed_kt", value=-5.0),
+     "flights.v60.speed_kt", ">= 0"),
+    ("speed above range", _set("flights", "v60", "speed_kt", value=250),
+     "flights.v60.speed_kt", "<= 200"),
+    ("speed as string", _set("flights", "v60", "speed_kt", value="60"),
+     "flights.v60.speed_kt", "a number"),
+    ("speed is NaN", _set("flights", "hover", "speed_kt", value=float("nan")),
+     "flights.hover.speed_kt", "finite"),
+    ("flight path too steep", _set("flights", "v60", "flight_path_deg", value=-45.0),
+     "flights.v60.flight_path_deg", ">= -30"),
+    ("sideslip as bool", _set("flights", "v60", "sideslip_deg", value=True),
+     "flights.v60.sideslip_deg", "a number"),
+    ("missing sideslip", _delete("flights", "v60", "sideslip_deg"),
+     "flights.v60.sideslip_deg", "missing"),
+    ("flight name with slash", _add_flight("a/b"), "flights.a/b", "^[A-Za-z0-9_]+$"),
+    ("flight name with space", _add_flight("fast climb"), "flights.'fast climb'", "matching"),
+    ("flight name not a string", _add_flight(60), "flights.60", "string keys"),
+    ("no flights", _set("flights", value={}), "flights", "at least 1"),
+    ("flights as list", _set("flights", value=["hover"]), "flights", "a mapping"),
+    ("flight entry not a mapping", _set("flights", "hover", value=0.0), "flights.hover",
+     "a mapping"),
+    ("missing aircraft", _delete("aircraft"), "aircraft", "missing"),
+    ("aircraft file does not exist", _set("aircraft", value="config/aircraft/ec135.yaml"),
+     "aircraft", "existing aircraft YAML file"),
+    ("aircraft is a directory", _set("aircraft", value="config/aircraft"), "aircraft",
+     "existing"),
+    ("aircraft empty", _set("aircraft", value=""), "aircraft", "non-empty"),
+    ("missing trim section", _delete("trim"), "trim", "missing"),
+    ("n_azimuth 0", _set("trim", "n_azimuth", value=0), "trim.n_azimuth", ">= 2"),
+    ("n_azimuth float", _set("trim", "n_azimuth", value=8.0), "trim.n_azimuth", "an integer"),
+    ("tolerance negative", _set("trim", "tolerance", value=-1e-9), "trim.tolerance", "> 0"),
+    ("tolerance zero", _set("trim", "tolerance", value=0), "trim.tolerance", "> 0"),
+    ("tolerance infinite", _set("trim", "tolerance", value=float("inf")), "trim.tolerance",
+     "finite"),
+    ("max_iterations 1.5", _set("trim", "max_iterations", value=1.5), "trim.max_iterations",
+     "an integer"),
+    ("periodic 'yes'", _set("trim", "periodic", value="yes"), "trim.periodic", "true or false"),
+    ("periodic_steps 3", _set("trim", "periodic_steps", value=3), "trim.periodic_steps", ">= 4"),
+    ("missing periodic_steps", _delete("trim", "periodic_steps"), "trim.periodic_steps",
+     "missing"),
+]
+
+
+@pytest.mark.parametrize("mutate, path, allowed", [c[1:] for c in INVALID],
+                         ids=[c[0] for c in INVALID])
+def test_invalid_config_names_the_key(valid, mutate, path, allowed):
+    cfg = copy.deepcopy(valid)
+    mutate(cfg)
+    with pytest.raises(ConfigError) as info:
+        check(cfg)
+    message = str(info.value)
+    assert f"  {path}:" in message
+    assert allowed in message
+
+
+def test_every_problem_is_reported_at_once(valid):
+    cfg = copy.deepcopy(valid)
+    cfg["trim"]["n_azimuth"] = 1
+    cfg["flights"]["v60"]["speed_kt"] = "fast"
+    with pytest.raises(ConfigError, match=r"2 problems") as info:
+        check(cfg)
+    assert "trim.n_azimuth" in str(info.value)
+    assert "flights.v60.speed_kt" in str(info.value)
+
+
+def test_message_shows_the_offending_value(valid):
+    cfg = copy.deepcopy(valid)
+    cfg["flights"]["v60"]["speed_kt"] = -12.5
+    with pytest.raises(ConfigError, match=r"got -12\.5"):
+        check(cfg)
+
+
+def test_top_level_not_a_mapping():
+    with pytest.raises(ConfigError, match=r"\(top level\).*a mapping"):
+        check(["aircraft"])
+
+
+def test_validate_does_not_modify(valid):
+    cfg = copy.deepcopy(valid)
+    assert check(cfg) is cfg
+    assert cfg == valid
+
+
+def test_relative_aircraft_path_uses_working_directory(valid, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ConfigError, match="aircraft"):
+        validate_config(copy.deepcopy(valid))
+    monkeypatch.chdir(REPO)
+    validate_config(copy.deepcopy(valid))
+
+
+def test_load_config_reports_file_problems(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        load_config(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("flights: [unclosed\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_config(bad)
+
+
+def test_load_config_rejects_duplicate_keys(tmp_path):
+    text = (REPO / "config" / "config.yaml").read_text()
+    text = text.replace("  v60:", "  hover:")  # a copy-pasted flight someone forgot to rename
+    path = tmp_path / "dup.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=r"duplicate key 'hover'"):
+        load_config(path, base_dir=REPO)
+
+
+def test_load_config_names_the_file(valid, tmp_path):
+    cfg = copy.deepcopy(valid)
+    cfg["trim"]["n_azimuth"] = 0
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    with pytest.raises(ConfigError, match=r"study\.yaml.*\n.*trim\.n_azimuth"):
+        load_config(path, base_dir=REPO)
+
+
+def test_config_hash(valid):
+    cfg = copy.deepcopy(valid)
+    h = config_hash(cfg)
+    assert len(h) == 16 and int(h, 16) >= 0
+    reordered = dict(reversed(list(cfg.items())))
+    assert config_hash(reordered) == h
+    cfg["trim"]["tolerance"] = 1e-10
+    assert config_hash(cfg) != h
+
+
+def test_trim_slice(valid):
+    part = trim_slice(valid, "v60")
+    assert part == {"aircraft": valid["aircraft"], "flights": {"v60": valid["flights"]["v60"]},
+                    "trim": valid["trim"]}
+    check(part)  # a slice is itself a valid configuration
+    part["trim"]["n_azimuth"] = 99
+    assert valid["trim"]["n_azimuth"] != 99  # a copy
+    with pytest.raises(ConfigError, match="flights.cruise"):
+        trim_slice(valid, "cruise")
+
+
+# ---------------------------------------------------------------------------------------------
+# property test: any corruption of a valid configuration is accepted or a ConfigError
+
+leaf_values = (
+    st.none()
+    | st.booleans()
+    | st.integers(min_value=-10**30, max_value=10**30)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=20)
+)
+any_values = st.recursive(
+    leaf_values,
+    lambda inner: st.lists(inner, max_size=3)
+    | st.dictionaries(st.text(max_size=8) | st.integers(), inner, max_size=3),
+    max_leaves=6,
+)
+
+
+def _nodes(value, path=()):
+    """Paths of every node under ``value`` (the root is ``()``)."""
+    yield path
+    if isinstance(value, dict):
+        for key, item in value.items():
+            yield from _nodes(item, path + (key,))
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            yield from _nodes(item, path + (i,))
+
+
+def _parent(cfg, path):
+    node = cfg
+    for key in path[:-1]:
+        node = node[key]
+    return node
+
+
+@st.composite
+def corrupted_configs(draw, base):
+    cfg = copy.deepcopy(base)
+    for _ in range(draw(st.integers(1, 3))):
+        paths = list(_nodes(cfg))
+        path = draw(st.sampled_from(paths))
+        action = draw(st.sampled_from(["replace", "delete", "add"]))
+        if action == "replace":
+            if not path:
+                cfg = draw(any_values)
+            else:
+                _parent(cfg, path)[path[-1]] = draw(any_values)
+        elif action == "delete" and path:
+            del _parent(cfg, path)[path[-1]]
+        else:
+            target = cfg
+            for key in path:
+                target = target[key]
+            if isinstance(target, dict):
+                target[draw(st.text(max_size=12) | st.integers())] = draw(any_values)
+            elif isinstance(target, list):
+                target.append(draw(any_values))
+    return cfg
+
+
+BASE = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(corrupted_configs(BASE))
+def test_corrupted_config_is_valid_or_config_error(cfg):
+    try:
+        result = check(cfg)
+    except ConfigError as exc:
+        message = str(exc)
+        assert message.startswith("invalid configuration")
+        assert all(": " in line for line in message.split("\n")[1:])
+    else:
+        assert result is cfg
+        assert len(config_hash(cfg)) == 16

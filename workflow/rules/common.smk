@@ -1,0 +1,11 @@
+# Shared by every stage: wildcard patterns and the config slices passed to rules as params.
+
+# Names are letters, digits and underscores (the config schema enforces the same), so a wildcard
+# never swallows a "/" of the path around it.
+wildcard_constraints:
+    flight=r"[A-Za-z0-9_]+",
+
+
+def trim_config(wildcards):
+    """The config slice trim depends on (its params; its hash goes into the trim file)."""
+    return trim_slice(config, wildcards.flight)

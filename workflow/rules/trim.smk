@@ -1,0 +1,19 @@
+rule trim:
+    input:
+        aircraft=config["aircraft"],
+    output:
+        "results/trim/{flight}.nc",
+    log:
+        "logs/trim/{flight}.log",
+    benchmark:
+        "benchmarks/out/trim/{flight}.tsv"
+    params:
+        config=trim_config,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    message:
+        "Trim at flight condition {wildcards.flight}"
+    script:
+        "../scripts/trim.py"
