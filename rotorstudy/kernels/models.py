@@ -1,0 +1,212 @@
+"""Assembled right-hand sides of the nonlinear models M4 (21 states) and M3 (12 states).
+
+M4 in mass-matrix form M(x, t) xdot = F(x, u, t): the flap rows couple to the body accelerations
+through the blades' inertia; the body rows do not depend on the flap accelerations (blade inertial
+forces are not fed back to the airframe, see rotor.py), so the system is block lower-triangular
+and solved explicitly here. ``m4_implicit`` returns the residual M xdot - F for linearisation.
+
+M3: the rigid body of M4 with the rotor quasi-static. At each call the inflow and multiblade flap
+states are found by a warm-started Newton iteration so that their derivatives, averaged over one
+blade passage (2 pi / (N Omega), where the 4-bladed rotor's loads repeat), vanish; the rigid-body
+derivatives are the passage averages at that rotor state. Assumption: the body accelerations'
+inertial coupling into the flap equations is left out of the quasi-static rotor equilibrium
+(it vanishes in trim).
+"""
+import numpy as np
+
+from .airframe import empennage, fuselage, tail_rotor
+from .inflow import inflow_rates
+from .jit import njit
+from .params import P_FWASH, P_G, P_IBETA, P_NB, P_OMEGA, P_R
+from .rigidbody import gravity_body, kinematics, rigid_body_accelerations
+from .rotor import (
+    RO_CC, RO_CHI, RO_CPL, RO_CS, RO_CT, RO_F, RO_FLAP, RO_M, RO_MU, RO_MUZ, RO_POWER,
+    RO_SIZE, main_rotor,
+)
+
+# diagnostics layout
+D_CT, D_POWER_MR, D_POWER_TR, D_THRUST_TR, D_MU, D_CHI = 0, 1, 2, 3, 4, 5
+D_FROTOR = 6   # rotor force, body axes (3)
+D_MROTOR = 9   # rotor moment about CG (3)
+D_SIZE = 12
+
+N4 = 21
+N3 = 12
+
+
+@njit
+def m4_rhs_diag(x, u, t, P, xdot, diag):
+    """M4 state derivative (21) written to xdot; diagnostics (D_SIZE) written to diag."""
+    gb = gravity_body(x[6], x[7], P[P_G])
+    ro = np.empty(RO_SIZE)
+    main_rotor(x, u, t, P, gb, ro)
+    loads = np.zeros(6)
+    for j in range(6):
+        loads[j] = ro[RO_F + j]
+    thrust_tr, power_tr = tail_rotor(x, u, P, loads)
+    om = P[P_OMEGA]
+    vtip = om * P[P_R]
+    chi = ro[RO_CHI]
+    wash = P[P_FWASH] * x[12] * vtip * np.cos(chi) ** 2
+    fuselage(x, wash, P, loads)
+    empennage(x, P, loads)
+    acc = np.empty(6)
+    rigid_body_accelerations(x, loads[0:3], loads[3:6], P, acc)
+    for j in range(6):
+        xdot[j] = acc[j]
+    kinematics(x, xdot)
+    inflow_rates(x[12], x[13], x[14], ro[RO_CT], ro[RO_CS], ro[RO_CC], ro[RO_MU], ro[RO_MUZ],
+                 om, xdot, 12)
+    ib = P[P_IBETA]
+    for j in range(3):
+        s = ro[RO_FLAP + j]
+        for i in range(6):
+            s -= ro[RO_CPL + 6 * j + i] * acc[i]
+        xdot[15 + j] = s / ib
+        xdot[18 + j] = x[15 + j]
+    diag[D_CT] = ro[RO_CT]
+    diag[D_POWER_MR] = ro[RO_POWER]
+    diag[D_POWER_TR] = power_tr
+    diag[D_THRUST_TR] = thrust_tr
+    diag[D_MU] = ro[RO_MU]
+    diag[D_CHI] = chi
+    for j in range(3):
+        diag[D_FROTOR + j] = ro[RO_F + j]
+        diag[D_MROTOR + j] = ro[RO_M + j]
+
+
+@njit
+def m4_rhs(x, u, t, P):
+    """M4 state derivative dx/dt (21,) [SI]."""
+    xdot = np.empty(N4)
+    diag = np.empty(D_SIZE)
+    m4_rhs_diag(x, u, t, P, xdot, diag)
+    return xdot
+
+
+@njit
+def m4_mass_matrix(x, u, t, P):
+    """Mass matrix M(x, t) of the implicit form M xdot = F (21 x 21).
+
+    Body rows are in acceleration form (identity), flap-rate rows carry I_beta and the coupling
+    to the body accelerations, inflow and kinematic rows are identity.
+    """
+    gb = gravity_body(x[6], x[7], P[P_G])
+    ro = np.empty(RO_SIZE)
+    main_rotor(x, u, t, P, gb, ro)
+    M = np.eye(N4)
+    ib = P[P_IBETA]
+    for j in range(3):
+        M[15 + j, 15 + j] = ib
+        for i in range(6):
+            M[15 + j, i] = ro[RO_CPL + 6 * j + i]
+    return M
+
+
+@njit
+def m4_implicit(xdot, x, u, t, P):
+    """Residual f(xdot, x, u, t) = M(x, t) xdot - F(x, u, t) of M4 (zero on solutions)."""
+    M = m4_mass_matrix(x, u, t, P)
+    g = m4_rhs(x, u, t, P)
+    return M @ (xdot - g)
+
+
+@njit
+def rotor_residual(xfull, u, P, n_az, t0, res, body):
+    """Passage-averaged inflow rates and MBC flap accelerations (6) and rigid-body derivatives (12).
+
+    xfull has its flap rates (15:18) set to zero by the caller. Averages over n_az equally spaced
+    times in one blade passage starting at t0.
+    """
+    nb = P[P_NB]
+    om = P[P_OMEGA]
+    tp = 2.0 * np.pi / (nb * om)
+    for i in range(6):
+        res[i] = 0.0
+    for i in range(N3):
+        body[i] = 0.0
+    xdot = np.empty(N4)
+    diag = np.empty(D_SIZE)
+    for j in range(n_az):
+        t = t0 + tp * j / n_az
+        m4_rhs_diag(xfull, u, t, P, xdot, diag)
+        for i in range(3):
+            res[i] += xdot[12 + i] / n_az
+            res[3 + i] += xdot[15 + i] / n_az
+        for i in range(N3):
+            body[i] += xdot[i] / n_az
+
+
+# M4 indices of the quasi-static rotor unknowns of M3: lambda_0, lambda_1c, lambda_1s, beta_0, beta_1c, beta_1s
+_ROTOR_IDX = np.array([12, 13, 14, 18, 19, 20])
+
+
+# scales making the quasi-static rotor residual dimensionless: inflow rates / Omega, flap / Omega^2
+@njit
+def _scaled_norm(res, om):
+    s = 0.0
+    for i in range(3):
+        s += (res[i] / om) ** 2 + (res[3 + i] / (om * om)) ** 2
+    return np.sqrt(s)
+
+
+@njit
+def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
+    """Solve the quasi-static rotor of M3 in place (rotor = [lam0, lam1c, lam1s, b0, b1c, b1s]).
+
+    Newton with a forward-difference Jacobian, started from the given rotor values (warm start).
+    Returns (iterations, scaled residual norm, body derivatives (12,), rotor-eval count).
+    """
+    om = P[P_OMEGA]
+    xf = np.zeros(N4)
+    xf[0:N3] = x[0:N3]
+    res = np.empty(6)
+    res2 = np.empty(6)
+    body = np.empty(N3)
+    body2 = np.empty(N3)
+    J = np.empty((6, 6))
+    hstep = np.array([1e-7, 1e-7, 1e-7, 1e-7, 1e-7, 1e-7])
+    it = 0
+    nev = 0
+    for i in range(6):
+        xf[_ROTOR_IDX[i]] = rotor[i]
+    rotor_residual(xf, u, P, n_az, 0.0, res, body)
+    nev += 1
+    nrm = _scaled_norm(res, om)
+    while nrm > tol and it < max_iter:
+        for j in range(6):
+            idx = _ROTOR_IDX[j]
+            old = xf[idx]
+            xf[idx] = old + hstep[j]
+            rotor_residual(xf, u, P, n_az, 0.0, res2, body2)
+            nev += 1
+            xf[idx] = old
+            for i in range(6):
+                J[i, j] = (res2[i] - res[i]) / hstep[j]
+        dz = np.linalg.solve(J, -res)
+        # damped Newton: halve the step until the scaled residual decreases
+        xold = xf.copy()
+        alpha = 1.0
+        for _ in range(30):
+            for j in range(6):
+                xf[_ROTOR_IDX[j]] = xold[_ROTOR_IDX[j]] + alpha * dz[j]
+            rotor_residual(xf, u, P, n_az, 0.0, res2, body2)
+            nev += 1
+            nnew = _scaled_norm(res2, om)
+            if nnew < nrm:
+                break
+            alpha *= 0.5
+        res[:] = res2
+        body[:] = body2
+        nrm = nnew
+        it += 1
+    for i in range(6):
+        rotor[i] = xf[_ROTOR_IDX[i]]
+    return it, nrm, body, nev
+
+
+@njit
+def m3_rhs(x, u, P, n_az, rotor):
+    """M3 state derivative (12,) with the quasi-static rotor warm-started from ``rotor`` (updated)."""
+    it, nrm, body, nev = m3_rotor_state(x, u, P, n_az, rotor, 1e-12, 20)
+    return body

@@ -1,0 +1,85 @@
+"""Rigid-body 6-DOF equations with gravity, Ixz and full kinematics (body axes x fwd, y right, z down).
+
+Euler angles phi, theta, psi in 3-2-1 order. Earth axes: x_E along the initial heading, y_N to its
+right, h altitude positive up.
+"""
+import numpy as np
+
+from .jit import njit
+from .params import P_G, P_IXX, P_IXZ, P_IYY, P_IZZ, P_MASS
+
+
+@njit
+def gravity_body(phi, theta, g):
+    """Gravity acceleration in body axes [m/s^2]."""
+    out = np.empty(3)
+    out[0] = -g * np.sin(theta)
+    out[1] = g * np.sin(phi) * np.cos(theta)
+    out[2] = g * np.cos(phi) * np.cos(theta)
+    return out
+
+
+@njit
+def body_to_earth(phi, theta, psi):
+    """Direction cosine matrix taking body-axis vectors to earth (north-east-down-like) axes."""
+    cf, sf = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    T = np.empty((3, 3))
+    T[0, 0] = ct * cp
+    T[0, 1] = sf * st * cp - cf * sp
+    T[0, 2] = cf * st * cp + sf * sp
+    T[1, 0] = ct * sp
+    T[1, 1] = sf * st * sp + cf * cp
+    T[1, 2] = cf * st * sp - sf * cp
+    T[2, 0] = -st
+    T[2, 1] = sf * ct
+    T[2, 2] = cf * ct
+    return T
+
+
+@njit
+def rigid_body_accelerations(x, force, moment, P, out):
+    """Body accelerations [udot vdot wdot pdot qdot rdot] from total external loads.
+
+    Parameters
+    ----------
+    x : ndarray  State, first 12 entries used (u v w p q r phi theta psi x_E y_N h).
+    force : ndarray (3,)  Aerodynamic and rotor forces in body axes, gravity excluded [N].
+    moment : ndarray (3,)  Moments about the centre of gravity in body axes [N m].
+    out : ndarray (6,)  Written in place.
+    """
+    m = P[P_MASS]
+    Ixx, Iyy, Izz, Ixz = P[P_IXX], P[P_IYY], P[P_IZZ], P[P_IXZ]
+    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    gb = gravity_body(x[6], x[7], P[P_G])
+    out[0] = r * v - q * w + force[0] / m + gb[0]
+    out[1] = p * w - r * u + force[1] / m + gb[1]
+    out[2] = q * u - p * v + force[2] / m + gb[2]
+    # I w_dot = M - w x (I w), I = [[Ixx,0,-Ixz],[0,Iyy,0],[-Ixz,0,Izz]]
+    hx = Ixx * p - Ixz * r
+    hy = Iyy * q
+    hz = Izz * r - Ixz * p
+    bx = moment[0] - (q * hz - r * hy)
+    by = moment[1] - (r * hx - p * hz)
+    bz = moment[2] - (p * hy - q * hx)
+    det = Ixx * Izz - Ixz * Ixz
+    out[3] = (Izz * bx + Ixz * bz) / det
+    out[4] = by / Iyy
+    out[5] = (Ixz * bx + Ixx * bz) / det
+
+
+@njit
+def kinematics(x, out):
+    """Euler-angle rates and earth-frame position rates, written to out[6:12]."""
+    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    phi, theta, psi = x[6], x[7], x[8]
+    sf, cf = np.sin(phi), np.cos(phi)
+    ct = np.cos(theta)
+    out[6] = p + (q * sf + r * cf) * np.tan(theta)
+    out[7] = q * cf - r * sf
+    out[8] = (q * sf + r * cf) / ct
+    T = body_to_earth(phi, theta, psi)
+    out[9] = T[0, 0] * u + T[0, 1] * v + T[0, 2] * w
+    out[10] = T[1, 0] * u + T[1, 1] * v + T[1, 2] * w
+    out[11] = -(T[2, 0] * u + T[2, 1] * v + T[2, 2] * w)
