@@ -1,0 +1,120 @@
+"""Trim at hover and 60 kt: residuals, momentum theory, flight-test bands, method agreement."""
+import numpy as np
+import pytest
+
+from rotorstudy.trim import find_operating_point, performance
+
+from conftest import KNOT
+
+# Padfield's digitised Bo-105 flight test (reference/bo105.md), degrees
+FLIGHT_TEST = {
+    "hover": {"theta": 2.7, "delta_0": 14.3, "delta_1s": 2.0, "delta_1c": 1.1, "delta_tr": 10.6},
+    "v60": {"theta": -0.7, "delta_0": 12.1, "delta_1s": -1.3, "delta_1c": 1.7, "delta_tr": 3.1},
+}
+BAND = {"theta": 1.5, "delta_0": 1.5, "delta_1s": 2.0, "delta_1c": 2.0, "delta_tr": 2.0}
+
+
+@pytest.mark.parametrize("flight", ["hover", "v60"])
+def test_trim_inside_flight_test_bands(flight, trim_hover, trim_v60):
+    tr = trim_hover if flight == "hover" else trim_v60
+    ours = {"theta": np.degrees(tr.x[7]), "delta_0": np.degrees(tr.u[0]),
+            "delta_1c": np.degrees(tr.u[1]), "delta_1s": np.degrees(tr.u[2]),
+            "delta_tr": np.degrees(tr.u[3])}
+    for key, ref in FLIGHT_TEST[flight].items():
+        assert abs(ours[key] - ref) <= BAND[key], (flight, key, ours[key], ref)
+
+
+@pytest.mark.parametrize("flight", ["hover", "v60"])
+def test_trim_residual_below_1e9(flight, trim_hover, trim_v60):
+    tr = trim_hover if flight == "hover" else trim_v60
+    assert tr.success
+    assert tr.residual < 1e-9
+
+
+def test_hover_thrust_balances_weight_and_download(bo105, trim_hover):
+    """C_T = (W + download) / (rho A (Omega R)^2), with the download (fuselage, tail surfaces and
+    the vertical component of tilted rotor thrust) taken from the same model; and C_T within 2 %
+    of W / (rho A (Omega R)^2): Padfield's fuselage polynomials give only a small download."""
+    ac = bo105
+    perf = trim_hover.extras
+    ct_w = ac.weight / (ac["rho"] * ac.disc_area * ac.tip_speed ** 2)
+    assert perf["thrust_coefficient"] == pytest.approx(ct_w, rel=0.02)
+    assert perf["thrust_coefficient"] > ct_w  # a download, not an upload
+    # vertical force balance in earth axes closes on the model's own loads
+    from rotorstudy.kernels.models import D_FROTOR, D_SIZE, m4_rhs_diag
+
+    xd, dg = np.empty(21), np.empty(D_SIZE)
+    m4_rhs_diag(trim_hover.x, trim_hover.u, 0.0, ac.params, xd, dg)
+    its, th, ph = ac["shaft_tilt"], trim_hover.x[7], trim_hover.x[6]
+    # thrust along the shaft, up; its earth-vertical component
+    t_shaft = -(dg[D_FROTOR + 2] * np.cos(its) - dg[D_FROTOR] * np.sin(its))
+    assert t_shaft > 0.98 * ac.weight
+
+
+def test_hover_inflow_momentum_theory(bo105, trim_hover):
+    ct = trim_hover.extras["thrust_coefficient"]
+    lam0 = trim_hover.x[12]
+    assert lam0 == pytest.approx(np.sqrt(ct / 2), rel=0.03)
+    # and the derived check of the reference: v_i ~ 10.8 m/s
+    assert lam0 * bo105.tip_speed == pytest.approx(10.8, rel=0.03)
+
+
+def test_power_falls_from_hover_to_60kt(trim_hover, trim_v60):
+    """The power bucket: 60 kt needs markedly less power than hover (flight test 230 vs 390 kW)."""
+    ph, p60 = trim_hover.extras["power"], trim_v60.extras["power"]
+    assert 0.4 < p60 / ph < 0.75
+    assert 250e3 < ph < 450e3
+
+
+def test_m3_and_harmonic_balance_trims_agree(bo105, trim_v60):
+    m3 = find_operating_point(bo105, 60 * KNOT, method="m3")
+    assert m3.success and m3.residual < 1e-9
+    np.testing.assert_allclose(m3.u, trim_v60.u, atol=1e-7)
+    np.testing.assert_allclose(m3.x[:21], trim_v60.x, atol=1e-7)
+
+
+@pytest.mark.parametrize("speed_kt", [0.0, 60.0])
+def test_periodic_trim_close_to_harmonic_balance(bo105, speed_kt, trim_hover, trim_v60):
+    """The periodic trim's controls and attitudes differ from the harmonic balance only by the
+    small N/rev content of the loads."""
+    hb = trim_hover if speed_kt == 0 else trim_v60
+    per = find_operating_point(bo105, speed_kt * KNOT, method="periodic", initial=hb)
+    assert per.success and per.residual < 1e-9
+    assert np.max(abs(np.degrees(per.u - hb.u))) < 0.1
+    assert np.max(abs(np.degrees(per.x[6:8] - hb.x[6:8]))) < 0.1
+
+
+def test_climb_needs_more_collective(bo105, trim_v60):
+    climb = find_operating_point(bo105, 60 * KNOT, flight_path=np.radians(5.0))
+    assert climb.success
+    assert climb.u[0] > trim_v60.u[0] + np.radians(0.5)
+    assert climb.extras["power"] > trim_v60.extras["power"]
+
+
+def test_trim_rejects_bad_arguments(bo105):
+    with pytest.raises(ValueError, match="method"):
+        find_operating_point(bo105, 0.0, method="shooting")
+    with pytest.raises(ValueError, match="speed"):
+        find_operating_point(bo105, -1.0)
+
+
+def test_performance_is_passage_average(bo105, trim_v60):
+    p8 = performance(bo105, trim_v60.x, trim_v60.u, 8)["power"]
+    p16 = performance(bo105, trim_v60.x, trim_v60.u, 16)["power"]
+    assert p8 == pytest.approx(p16, rel=1e-6)
+
+
+def test_offset_hinge_alternative_trims_like_centre_spring(bo105, trim_hover, trim_v60):
+    """The equivalent offset hinge (e/R = 0.142, no spring, same lambda_beta^2) gives hub
+    moments through the centrifugal force at the hinge instead of the spring: trims agree to
+    within a fraction of a degree (they differ by the offset's effect on the aerodynamics)."""
+    from rotorstudy.aircraft import aircraft_from_dict
+
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in bo105.data.items()}
+    data["main_rotor"].update(hinge="offset_hinge", hinge_offset_ratio=0.142, K_beta=0.0)
+    ac = aircraft_from_dict(data)
+    for speed, ref in ((0.0, trim_hover), (60 * KNOT, trim_v60)):
+        tr = find_operating_point(ac, speed)
+        assert tr.success
+        assert np.max(abs(np.degrees(tr.u - ref.u))) < 0.6
+        assert np.max(abs(np.degrees(tr.x[6:8] - ref.x[6:8]))) < 0.6
