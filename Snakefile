@@ -1,5 +1,5 @@
 # rotorstudy pipeline: `snakemake --cores 2` builds the study in config/config.yaml,
-# `snakemake --cores 2 --configfile config/ci.yaml` the reduced grid. Stages: trim (more to come).
+# `snakemake --cores 2 --configfile config/ci.yaml` the reduced grid. Stages: trim, linearize, report (more to come).
 import os
 import sys
 
@@ -9,7 +9,7 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
 )
 sys.path.insert(0, workflow.basedir)
 
-from rotorstudy.config import trim_slice, validate_config
+from rotorstudy.config import linear_slice, trim_slice, validate_config
 from rotorstudy.errors import ConfigError
 
 
@@ -31,9 +31,18 @@ except ConfigError as err:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/trim.smk"
+include: "workflow/rules/linearize.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
     input:
         expand("results/trim/{flight}.nc", flight=config["flights"]),
+        expand("results/linear/{flight}.nc", flight=config.get("linearize", {}).get("flights", [])),
+        expand("results/tables/table3_eigenvalues_{flight}.{ext}",
+               flight=config.get("linearize", {}).get("flights", []), ext=("csv", "md")),
+        expand("results/tables/table3_eigenvalues.{ext}", ext=("csv", "md"))
+        if "linearize" in config else [],
+        expand("results/figures/eigenvalues_{flight}.png",
+               flight=config.get("linearize", {}).get("flights", [])),
     default_target: True

@@ -17,3 +17,9 @@ trim:
   max_iterations: 50
   periodic: true        # also compute the periodic trim of M4
   periodic_steps: 48    # RK4 steps per blade passage in the periodic trim
+
+linearize:
+  n_azimuth: 72         # azimuth positions over one revolution for M, K, C (paper: NA)
+  floquet_steps: 288    # RK4 steps over one revolution for the Floquet monodromy matrix
+  table_flight: v60     # Table 3 is given at this flight condition (the paper's rigid-body roots suggest 60 kt)
+  flights: [hover, v60]

@@ -326,6 +326,22 @@ def _file_problems(cfg, base_dir):
     return problems
 
 
+def _reference_problems(cfg):
+    """Names used in one section must exist in another (e.g. linearize.flights in flights)."""
+    problems = []
+    flights = list(cfg["flights"])
+    lin = cfg.get("linearize", {})
+    for i, name in enumerate(lin.get("flights", [])):
+        if name not in flights:
+            problems.append(f"linearize.flights[{i}]: got {name!r}; allowed: one of "
+                            + ", ".join(flights))
+    name = lin.get("table_flight")
+    if name is not None and name not in lin.get("flights", []):
+        problems.append(f"linearize.table_flight: got {name!r}; allowed: one of linearize.flights ("
+                        + ", ".join(lin.get("flights", [])) + ")")
+    return problems
+
+
 def validate_config(cfg, base_dir=None):
     """Check a study configuration against the schema and the checks it cannot express.
 
@@ -358,6 +374,7 @@ def validate_config(cfg, base_dir=None):
         for error in errors:
             problems.extend(_error_lines(error, root))
         if not problems:
+            problems.extend(_reference_problems(cfg))
             problems.extend(_file_problems(cfg, base_dir or Path.cwd()))
     if problems:
         head = "invalid configuration" if len(problems) == 1 else (
@@ -405,6 +422,15 @@ def trim_slice(cfg, flight):
     return copy.deepcopy(
         {"aircraft": cfg["aircraft"], "flights": {flight: conditions}, "trim": cfg["trim"]}
     )
+
+
+def linear_slice(cfg, flight):
+    """The part of the configuration the linearisation of ``flight`` depends on: the trim slice
+    plus the ``linearize`` settings (without the list of flights and the table choice)."""
+    out = trim_slice(cfg, flight)
+    lin = cfg["linearize"]
+    out["linearize"] = {"n_azimuth": lin["n_azimuth"], "floquet_steps": lin["floquet_steps"]}
+    return out
 
 
 def config_hash(cfg):

@@ -77,3 +77,28 @@ properties:
         description: RK4 steps per blade passage in the periodic trim [-]
         type: integer
         minimum: 4
+
+  linearize:
+    description: linearisation at trim and stability analysis (DESIGN section 5)
+    type: object
+    additionalProperties: false
+    required: [n_azimuth, floquet_steps, table_flight, flights]
+    properties:
+      n_azimuth:
+        description: azimuth positions over one revolution for M(psi), K(psi), C(psi) [-]
+        type: integer
+        minimum: 8
+        maximum: 720
+      floquet_steps:
+        description: RK4 steps over one revolution for the Floquet monodromy matrix [-]
+        type: integer
+        minimum: 16
+        maximum: 4000
+      table_flight:
+        description: flight condition of the paper's Table 3 (a name from flights)
+        $ref: "#/$defs/name"
+      flights:
+        description: flight conditions to linearise (names from flights)
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/name"}
