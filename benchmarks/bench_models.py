@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from rotorstudy.aircraft import load_aircraft
-from rotorstudy.kernels.models import m3_rhs, m4_rhs
+from rotorstudy.kernels.models import m3_jacobians, m3_rhs, m4_jacobians, m4_rhs
 from rotorstudy.trim import KNOT, find_operating_point
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,6 +39,12 @@ def main():
         r = rotor.copy()
         m3_rhs(xr, u, P, 8, r)
     print(f"M3 rhs (n_az=8, warm start, off-trim by 0.5 m/s): {per_call(m3, 500):8.2f} us/call")
+    print(f"M4 f, f_x, f_u by complex step: {per_call(lambda: m4_jacobians(x, u, 0.01, P), 2000):8.2f}"
+          " us/call")
+
+    def m3j():
+        m3_jacobians(xr, u, P, 8, rotor.copy())
+    print(f"M3 f, f_x, f_u by complex step (n_az=8): {per_call(m3j, 50):8.2f} us/call")
     for V in (0.0, 60.0):
         for method in ("harmonic_balance", "m3", "periodic"):
             find_operating_point(ac, V * KNOT, method=method)  # warm-up

@@ -19,7 +19,7 @@ def clamped_flap_matrix(ac, x, u, n_az=8):
     with the body and the inflow frozen and the hub clamped (body accelerations zero)."""
     P = ac.params
     ib = ac["I_beta"]
-    gb = gravity_body(x[6], x[7], ac["g"])
+    gb = gravity_body(x[6], x[7], ac["g"], x)
     A = np.zeros((6, 6))
     ro_p = np.empty(RO_SIZE)
     ro_m = np.empty(RO_SIZE)
@@ -219,3 +219,31 @@ def test_jit_and_python_paths_agree(bo105, tmp_path):
         subprocess.run([sys.executable, "-c", code, str(f)], check=True, env=env, cwd=ROOT)
         outs.append(np.load(f))
     np.testing.assert_allclose(outs[0], outs[1], rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("flight", ["hover", "v60"])
+def test_complex_step_jacobians_match_central_differences(bo105, flight, trim_hover, trim_v60):
+    """Exact (complex-step) f_x, f_u of M4 and M3 agree with central differences to their
+    truncation error, and are finite in hover (every kernel runs on complex numbers)."""
+    from rotorstudy import linearize_core as lc
+    from rotorstudy.kernels.models import m3_jacobians, m4_jacobians
+    from rotorstudy.linearize import SCALES
+
+    tr = trim_hover if flight == "hover" else trim_v60
+    P = bo105.params
+    x = tr.x.copy()
+    x[16] += 0.01
+    u = tr.u
+    f, fx, fu = m4_jacobians(x, u, 0.003, P)
+    np.testing.assert_array_equal(f, m4_rhs(x, u, 0.003, P))
+    A, B = lc.explicit_jacobians(lambda xx, uu, t: m4_rhs(xx, uu, t, P), x, u, 0.003,
+                                 steps_x=lc.default_steps(x, SCALES))
+    assert np.all(np.isfinite(fx)) and np.all(np.isfinite(fu))
+    assert np.max(abs(fx - A) / np.maximum(1.0, abs(A))) < 1e-6
+    assert np.max(abs(fu - B) / np.maximum(1.0, abs(B))) < 1e-6
+    rot = np.concatenate([x[12:15], x[18:21]])
+    f3, fx3, fu3 = m3_jacobians(x[:12], u, P, 8, rot.copy())
+    A3, B3 = lc.explicit_jacobians(lambda xx, uu, t: m3_rhs(xx, uu, P, 8, rot.copy()), x[:12],
+                                   u, 0.0, steps_x=lc.default_steps(x[:12], SCALES[:12]))
+    assert np.max(abs(fx3 - A3) / np.maximum(1.0, abs(A3))) < 1e-5
+    assert np.max(abs(fu3 - B3) / np.maximum(1.0, abs(B3))) < 1e-5

@@ -1,9 +1,10 @@
 """Quasi-static tail rotor, Padfield fuselage polynomials and empennage (tailplane, fin)."""
 import numpy as np
 
+from .inflow import atan2c
 from .jit import njit
 from .params import (
-    P_A0, P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FWASH,
+    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FWASH,
     P_FX, P_FY, P_FZ, P_OMTR, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
 )
 
@@ -11,8 +12,11 @@ from .params import (
 @njit
 def smooth_clamp(a, lim):
     """C-infinity saturation: ~a for |a| < 0.8 lim (error < 0.2 %), tends to +-lim beyond."""
-    s = a / lim
-    return a / (1.0 + s ** 16) ** (1.0 / 16.0)
+    s2 = (a / lim) * (a / lim)
+    s4 = s2 * s2
+    s8 = s4 * s4
+    # s^16 by products (a complex power of a negative real would pick up a rounding imaginary part)
+    return a / (1.0 + s8 * s8) ** (1.0 / 16.0)
 
 
 @njit
@@ -36,11 +40,11 @@ def tail_rotor(x, u, P, out):
     mu = np.sqrt(vx * vx + vz * vz) / vtip
     mu_z = -vy / vtip  # velocity opposite the thrust direction, over tip speed
     theta = u[3]
-    lam = 0.05
-    ct = 0.0
+    lam = 0.05 + 0.0 * theta
+    ct = 0.0 * theta
     for _ in range(30):
         ct = 0.5 * a * s * (theta * (1.0 / 3.0 + 0.5 * mu * mu) + 0.5 * (mu_z - lam))
-        vt = np.sqrt(mu * mu + (lam - mu_z) ** 2 + 1e-12)
+        vt = np.sqrt(mu * mu + (lam - mu_z) * (lam - mu_z) + 1e-12)
         g = lam - ct / (2.0 * vt)
         dct = -0.25 * a * s
         dvt = (lam - mu_z) / vt
@@ -81,8 +85,8 @@ def fuselage(x, wash_down, P, out):
     v2 = uf * uf + vf * vf + wf * wf
     scale = v2 / (P[P_FVREF] * P[P_FVREF])
     lim = P[P_FALIM]
-    alpha = smooth_clamp(np.arctan2(wf, uf), lim)
-    beta = smooth_clamp(np.arctan2(vf, np.sqrt(uf * uf + wf * wf)), lim)
+    alpha = smooth_clamp(atan2c(wf, uf), lim)
+    beta = smooth_clamp(atan2c(vf, np.sqrt(uf * uf + wf * wf + 1e-12)), lim)
     out[0] += scale * _cubic(P, P_FX, alpha)
     out[1] += scale * _cubic(P, P_FY, beta)
     out[2] += scale * _cubic(P, P_FZ, alpha)
@@ -99,8 +103,8 @@ def _surface(P, k, vx, vn, rho):
     smoothly at cl_max (C_L = cl_max tanh(a alpha / cl_max)). Profile drag is neglected.
     """
     area, a, clmax, inc = P[k], P[k + 3], P[k + 4], P[k + 5]
-    vv = np.sqrt(vx * vx + vn * vn)
-    alpha = np.arctan2(vn, vx) + inc
+    vv = np.sqrt(vx * vx + vn * vn + 1e-12)  # regularised at 1e-6 m/s (complex steps in hover)
+    alpha = atan2c(vn, vx) + inc
     cl = clmax * np.tanh(a * alpha / clmax)
     half = 0.5 * rho * area * cl * vv
     return half * vn, -half * vx

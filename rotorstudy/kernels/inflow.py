@@ -28,6 +28,26 @@ M1 = 16.0 / (45.0 * np.pi)
 
 
 @njit
+def atan2c(y, x):
+    """atan2 that also runs on complex numbers (complex-step derivatives).
+
+    Branches on the real parts; arctan of the ratio is analytic, so the complex step carries the
+    exact derivative. Returns 0 at the origin.
+    """
+    xr = x.real
+    yr = y.real
+    if xr > 0.0:
+        return np.arctan(y / x)
+    if xr < 0.0:
+        return np.arctan(y / x) + (np.pi if yr >= 0.0 else -np.pi)
+    if yr > 0.0:
+        return 0.5 * np.pi - np.arctan(x / y)
+    if yr < 0.0:
+        return -0.5 * np.pi - np.arctan(x / y)
+    return 0.0 * y
+
+
+@njit
 def mass_flow(lam0, mu, mu_z):
     """Total inflow, V_T, V and wake-skew parameter X = tan(chi/2).
 
@@ -37,7 +57,7 @@ def mass_flow(lam0, mu, mu_z):
     lam_t = lam0 - mu_z
     vt = np.sqrt(mu * mu + lam_t * lam_t + 1e-12)
     vm = (mu * mu + lam_t * (lam_t + lam0)) / vt
-    chi = np.arctan2(mu, lam_t)
+    chi = atan2c(mu, lam_t)
     X = np.tan(0.5 * chi)
     return lam_t, vt, vm, X
 

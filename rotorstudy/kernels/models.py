@@ -37,20 +37,20 @@ N3 = 12
 @njit
 def m4_rhs_diag(x, u, t, P, xdot, diag):
     """M4 state derivative (21) written to xdot; diagnostics (D_SIZE) written to diag."""
-    gb = gravity_body(x[6], x[7], P[P_G])
-    ro = np.empty(RO_SIZE)
+    gb = gravity_body(x[6], x[7], P[P_G], x)
+    ro = np.empty(RO_SIZE, dtype=x.dtype)
     main_rotor(x, u, t, P, gb, ro)
-    loads = np.zeros(6)
+    loads = np.zeros(6, dtype=x.dtype)
     for j in range(6):
         loads[j] = ro[RO_F + j]
     thrust_tr, power_tr = tail_rotor(x, u, P, loads)
     om = P[P_OMEGA]
     vtip = om * P[P_R]
     chi = ro[RO_CHI]
-    wash = P[P_FWASH] * x[12] * vtip * np.cos(chi) ** 2
+    wash = P[P_FWASH] * x[12] * vtip * np.cos(chi) * np.cos(chi)
     fuselage(x, wash, P, loads)
     empennage(x, P, loads)
-    acc = np.empty(6)
+    acc = np.empty(6, dtype=x.dtype)
     rigid_body_accelerations(x, loads[0:3], loads[3:6], P, acc)
     for j in range(6):
         xdot[j] = acc[j]
@@ -78,8 +78,8 @@ def m4_rhs_diag(x, u, t, P, xdot, diag):
 @njit
 def m4_rhs(x, u, t, P):
     """M4 state derivative dx/dt (21,) [SI]."""
-    xdot = np.empty(N4)
-    diag = np.empty(D_SIZE)
+    xdot = np.empty(N4, dtype=x.dtype)
+    diag = np.empty(D_SIZE, dtype=x.dtype)
     m4_rhs_diag(x, u, t, P, xdot, diag)
     return xdot
 
@@ -91,10 +91,10 @@ def m4_mass_matrix(x, u, t, P):
     Body rows are in acceleration form (identity), flap-rate rows carry I_beta and the coupling
     to the body accelerations, inflow and kinematic rows are identity.
     """
-    gb = gravity_body(x[6], x[7], P[P_G])
-    ro = np.empty(RO_SIZE)
+    gb = gravity_body(x[6], x[7], P[P_G], x)
+    ro = np.empty(RO_SIZE, dtype=x.dtype)
     main_rotor(x, u, t, P, gb, ro)
-    M = np.eye(N4)
+    M = np.eye(N4, dtype=x.dtype)
     ib = P[P_IBETA]
     for j in range(3):
         M[15 + j, 15 + j] = ib
@@ -125,8 +125,8 @@ def rotor_residual(xfull, u, P, n_az, t0, res, body):
         res[i] = 0.0
     for i in range(N3):
         body[i] = 0.0
-    xdot = np.empty(N4)
-    diag = np.empty(D_SIZE)
+    xdot = np.empty(N4, dtype=xfull.dtype)
+    diag = np.empty(D_SIZE, dtype=xfull.dtype)
     for j in range(n_az):
         t = t0 + tp * j / n_az
         m4_rhs_diag(xfull, u, t, P, xdot, diag)
@@ -146,7 +146,7 @@ _ROTOR_IDX = np.array([12, 13, 14, 18, 19, 20])
 def _scaled_norm(res, om):
     s = 0.0
     for i in range(3):
-        s += (res[i] / om) ** 2 + (res[3 + i] / (om * om)) ** 2
+        s += abs(res[i] / om) ** 2 + abs(res[3 + i] / (om * om)) ** 2
     return np.sqrt(s)
 
 
@@ -158,13 +158,13 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
     Returns (iterations, scaled residual norm, body derivatives (12,), rotor-eval count).
     """
     om = P[P_OMEGA]
-    xf = np.zeros(N4)
+    xf = np.zeros(N4, dtype=x.dtype)
     xf[0:N3] = x[0:N3]
-    res = np.empty(6)
-    res2 = np.empty(6)
-    body = np.empty(N3)
-    body2 = np.empty(N3)
-    J = np.empty((6, 6))
+    res = np.empty(6, dtype=x.dtype)
+    res2 = np.empty(6, dtype=x.dtype)
+    body = np.empty(N3, dtype=x.dtype)
+    body2 = np.empty(N3, dtype=x.dtype)
+    J = np.empty((6, 6), dtype=x.dtype)
     hstep = np.array([1e-7, 1e-7, 1e-7, 1e-7, 1e-7, 1e-7])
     it = 0
     nev = 0
@@ -193,7 +193,8 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
             rotor_residual(xf, u, P, n_az, 0.0, res2, body2)
             nev += 1
             nnew = _scaled_norm(res2, om)
-            if nnew < nrm:
+            # at a converged root take the full step: it carries a complex step's derivative
+            if nnew < nrm or nrm < 1e-10:
                 break
             alpha *= 0.5
         res[:] = res2
@@ -210,3 +211,75 @@ def m3_rhs(x, u, P, n_az, rotor):
     """M3 state derivative (12,) with the quasi-static rotor warm-started from ``rotor`` (updated)."""
     it, nrm, body, nev = m3_rotor_state(x, u, P, n_az, rotor, 1e-12, 20)
     return body
+
+
+@njit
+def m4_jacobians(x, u, t, P):
+    """M4 derivative f (21,) and its exact Jacobians f_x (21, 21), f_u (21, 4) by complex step.
+
+    Every kernel on the path is written to run on complex numbers (analytic operations only,
+    branches on real parts), so f(x + i h e_j) = f(x) + i h f_x e_j + O(h^2) with no
+    subtractive cancellation: h = 1e-30 gives the derivative to machine precision.
+    """
+    h = 1e-30
+    n = x.shape[0]
+    m = u.shape[0]
+    xc = np.empty(n, dtype=np.complex128)
+    uc = np.empty(m, dtype=np.complex128)
+    for i in range(n):
+        xc[i] = x[i]
+    for i in range(m):
+        uc[i] = u[i]
+    f = m4_rhs(x, u, t, P)
+    fx = np.empty((N4, n))
+    fu = np.empty((N4, m))
+    for j in range(n):
+        xc[j] = x[j] + 1j * h
+        d = m4_rhs(xc, uc, t, P)
+        xc[j] = x[j]
+        for i in range(N4):
+            fx[i, j] = d[i].imag / h
+    for j in range(m):
+        uc[j] = u[j] + 1j * h
+        d = m4_rhs(xc, uc, t, P)
+        uc[j] = u[j]
+        for i in range(N4):
+            fu[i, j] = d[i].imag / h
+    return f, fx, fu
+
+
+@njit
+def m3_jacobians(x, u, P, n_az, rotor):
+    """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4) by complex step.
+
+    The quasi-static rotor is solved in complex arithmetic from the (real) warm start ``rotor``,
+    which is updated with the real solution; its converged root carries the derivative.
+    """
+    h = 1e-30
+    xc = np.empty(N3, dtype=np.complex128)
+    uc = np.empty(4, dtype=np.complex128)
+    for i in range(N3):
+        xc[i] = x[i]
+    for i in range(4):
+        uc[i] = u[i]
+    f = m3_rhs(x, u, P, n_az, rotor)
+    fx = np.empty((N3, N3))
+    fu = np.empty((N3, 4))
+    rc = np.empty(6, dtype=np.complex128)
+    for j in range(N3 + 4):
+        for i in range(6):
+            rc[i] = rotor[i]
+        if j < N3:
+            xc[j] = x[j] + 1j * h
+        else:
+            uc[j - N3] = u[j - N3] + 1j * h
+        it, nrm, body, nev = m3_rotor_state(xc, uc, P, n_az, rc, 0.0, 3)
+        if j < N3:
+            xc[j] = x[j]
+            for i in range(N3):
+                fx[i, j] = body[i].imag / h
+        else:
+            uc[j - N3] = u[j - N3]
+            for i in range(N3):
+                fu[i, j - N3] = body[i].imag / h
+    return f, fx, fu

@@ -10,13 +10,19 @@ from .params import P_G, P_IXX, P_IXZ, P_IYY, P_IZZ, P_MASS
 
 
 @njit
-def gravity_body(phi, theta, g):
-    """Gravity acceleration in body axes [m/s^2]."""
-    out = np.empty(3)
-    out[0] = -g * np.sin(theta)
-    out[1] = g * np.sin(phi) * np.cos(theta)
-    out[2] = g * np.cos(phi) * np.cos(theta)
+def gravity_body(phi, theta, g, like):
+    """Gravity acceleration in body axes [m/s^2], an array of the dtype of ``like``."""
+    out = np.zeros(3, dtype=like.dtype)
+    gx, gy, gz = gravity_components(phi, theta, g)
+    out[0], out[1], out[2] = gx, gy, gz
     return out
+
+
+@njit
+def gravity_components(phi, theta, g):
+    """Gravity acceleration in body axes as a tuple (gx, gy, gz) [m/s^2]."""
+    return (-g * np.sin(theta), g * np.sin(phi) * np.cos(theta),
+            g * np.cos(phi) * np.cos(theta))
 
 
 @njit
@@ -52,10 +58,10 @@ def rigid_body_accelerations(x, force, moment, P, out):
     m = P[P_MASS]
     Ixx, Iyy, Izz, Ixz = P[P_IXX], P[P_IYY], P[P_IZZ], P[P_IXZ]
     u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
-    gb = gravity_body(x[6], x[7], P[P_G])
-    out[0] = r * v - q * w + force[0] / m + gb[0]
-    out[1] = p * w - r * u + force[1] / m + gb[1]
-    out[2] = q * u - p * v + force[2] / m + gb[2]
+    gx, gy, gz = gravity_components(x[6], x[7], P[P_G])
+    out[0] = r * v - q * w + force[0] / m + gx
+    out[1] = p * w - r * u + force[1] / m + gy
+    out[2] = q * u - p * v + force[2] / m + gz
     # I w_dot = M - w x (I w), I = [[Ixx,0,-Ixz],[0,Iyy,0],[-Ixz,0,Izz]]
     hx = Ixx * p - Ixz * r
     hy = Iyy * q
@@ -79,7 +85,8 @@ def kinematics(x, out):
     out[6] = p + (q * sf + r * cf) * np.tan(theta)
     out[7] = q * cf - r * sf
     out[8] = (q * sf + r * cf) / ct
-    T = body_to_earth(phi, theta, psi)
-    out[9] = T[0, 0] * u + T[0, 1] * v + T[0, 2] * w
-    out[10] = T[1, 0] * u + T[1, 1] * v + T[1, 2] * w
-    out[11] = -(T[2, 0] * u + T[2, 1] * v + T[2, 2] * w)
+    cf, ct, st = np.cos(phi), np.cos(theta), np.sin(theta)
+    cp, sp = np.cos(psi), np.sin(psi)
+    out[9] = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
+    out[10] = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
+    out[11] = -(-st * u + sf * ct * v + cf * ct * w)

@@ -30,7 +30,7 @@ from .params import (
     P_A0, P_CHORD, P_DELTA0, P_DELTA2, P_EHINGE, P_GAUSS, P_IBETA, P_KBETA, P_NB, P_NG,
     P_OMEGA, P_R, P_RHO, P_ROOT, P_SHAFT, P_TWIST, P_XHUB, P_YHUB, P_ZHUB,
 )
-from .inflow import mass_flow
+from .inflow import atan2c, mass_flow
 
 # layout of the rotor output array
 RO_F = 0        # hub force, body axes [N] (3)
@@ -48,33 +48,6 @@ RO_SIZE = 34
 
 
 @njit
-def cross(a, b):
-    out = np.empty(3)
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
-    return out
-
-
-@njit
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@njit
-def hub_rotation(P):
-    """T_HB: hub-axis components = T_HB @ body-axis components (shaft tilted forward)."""
-    its = P[P_SHAFT]
-    T = np.zeros((3, 3))
-    T[0, 0] = np.cos(its)
-    T[0, 2] = np.sin(its)
-    T[1, 1] = 1.0
-    T[2, 0] = -np.sin(its)
-    T[2, 2] = np.cos(its)
-    return T
-
-
-@njit
 def blade_mass_moments(P):
     """(m_b, S_beta, I_beta) about the hinge for uniform spanwise mass [kg, kg m, kg m^2]."""
     L = P[P_R] - P[P_EHINGE]
@@ -84,8 +57,18 @@ def blade_mass_moments(P):
 
 
 @njit
+def cross3(ax, ay, az, bx, by, bz):
+    """Cross product of two 3-vectors given by components (a tuple, no allocation)."""
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@njit
 def main_rotor(x, u, t, P, gb, out):
     """Main-rotor loads and flap generalised forces at state x, controls u, time t.
+
+    Written with scalar components (no temporary arrays) so that it is fast and so that the
+    same code runs on complex numbers for complex-step derivatives: ``x``, ``u``, ``gb`` and
+    ``out`` must share one dtype (float64 or complex128); ``P`` and ``t`` are real.
 
     Parameters
     ----------
@@ -108,27 +91,33 @@ def main_rotor(x, u, t, P, gb, out):
     kb = P[P_KBETA]
     twist = P[P_TWIST]
     ng = int(P[P_NG])
-    mb, sb_, ib = blade_mass_moments(P)
+    mb, sbm, ib = blade_mass_moments(P)
     vtip = om * R
     area = np.pi * R * R
     norm_f = rho * area * vtip * vtip
+    ci, si = np.cos(P[P_SHAFT]), np.sin(P[P_SHAFT])
+    rhx, rhy, rhz = P[P_XHUB], P[P_YHUB], P[P_ZHUB]
 
-    T = hub_rotation(P)
-    vb = x[0:3]
-    wb = x[3:6]
-    rh = np.empty(3)
-    rh[0], rh[1], rh[2] = P[P_XHUB], P[P_YHUB], P[P_ZHUB]
-    vhub_b = vb + cross(wb, rh)
-    vh = T @ vhub_b
-    wh = T @ wb
-    ahub0 = T @ (cross(wb, vb) + cross(wb, cross(wb, rh)))
-    gh = T @ gb
+    ub, vb, wb = x[0], x[1], x[2]
+    pb, qb, rb = x[3], x[4], x[5]
+    # hub velocity and body rates in hub axes (T_HB: rows (ci,0,si), (0,1,0), (-si,0,ci))
+    cx, cy, cz = cross3(pb, qb, rb, rhx, rhy, rhz)
+    hx, hy, hz = ub + cx, vb + cy, wb + cz
+    vhx, vhy, vhz = ci * hx + si * hz, hy, -si * hx + ci * hz
+    whx, why, whz = ci * pb + si * rb, qb, -si * pb + ci * rb
+    # acceleration-free part of the hub acceleration: w x v + w x (w x r_h)
+    a1x, a1y, a1z = cross3(pb, qb, rb, ub, vb, wb)
+    a2x, a2y, a2z = cross3(pb, qb, rb, cx, cy, cz)
+    ax_, ay_, az_ = a1x + a2x, a1y + a2y, a1z + a2z
+    ahx, ahy, ahz = ci * ax_ + si * az_, ay_, -si * ax_ + ci * az_
+    ghx, ghy, ghz = ci * gb[0] + si * gb[2], gb[1], -si * gb[0] + ci * gb[2]
 
     lam0, lam1c, lam1s = x[12], x[13], x[14]
     b0d, b1cd, b1sd = x[15], x[16], x[17]
     b0, b1c, b1s = x[18], x[19], x[20]
-    mu = np.sqrt(vh[0] * vh[0] + vh[1] * vh[1]) / vtip
-    mu_z = vh[2] / vtip
+    # in-plane speed, regularised at 1e-6 m/s so that complex steps stay finite in hover
+    mu = np.sqrt(vhx * vhx + vhy * vhy + 1e-12) / vtip
+    mu_z = vhz / vtip
     lam_t, vt, vm, X = mass_flow(lam0, mu, mu_z)
     ct_est = 2.0 * lam0 * vt
     delta = P[P_DELTA0] + P[P_DELTA2] * ct_est * ct_est
@@ -138,15 +127,9 @@ def main_rotor(x, u, t, P, gb, out):
     r0 = e if e > P[P_ROOT] * R else P[P_ROOT] * R
     span = R - r0
 
-    fh = np.zeros(3)
-    mh = np.zeros(3)
-    flap = np.zeros(3)
-    cpl = np.zeros((3, 6))
-    ct = 0.0
-    cs = 0.0
-    cc = 0.0
-    ez = np.zeros(3)
-    ez[2] = 1.0
+    fhx = fhy = fhz = 0.0 * lam0
+    mhx = mhy = mhz = 0.0 * lam0
+    ct = cs = cc = 0.0 * lam0
     for k in range(nb):
         psi = om * t + 2.0 * np.pi * k / nb
         c, s = np.cos(psi), np.sin(psi)
@@ -155,86 +138,130 @@ def main_rotor(x, u, t, P, gb, out):
         bdd_kin = -2.0 * om * b1cd * s + 2.0 * om * b1sd * c - om * om * (b1c * c + b1s * s)
         theta_k = u[0] + u[1] * c + u[2] * s
         cb, sbt = np.cos(beta), np.sin(beta)
-        er = np.array([-c, s, 0.0])
-        et = np.array([s, c, 0.0])
-        es = np.array([-c * cb, s * cb, -sbt])
-        en = np.array([c * sbt, -s * sbt, -cb])
-        fa = np.zeros(3)
-        ma = np.zeros(3)
-        mflap_aero = 0.0
+        # unit vectors in hub axes: radial e_r, tangential e_t, span e_s, blade normal e_n
+        erx, ery = -c, s
+        etx, ety = s, c
+        esx, esy, esz = -c * cb, s * cb, -sbt
+        enx, eny, enz = c * sbt, -s * sbt, -cb
+        fax = fay = faz = 0.0 * lam0
+        max_ = may = maz = 0.0 * lam0
+        mflap = 0.0 * lam0
         for i in range(ng):
             r = r0 + span * P[P_GAUSS + i]
             wgt = span * P[P_GAUSS + ng + i]
-            rho_h = r - e
-            rp = e * er + rho_h * es
-            vrel = (e * om + rho_h * om * cb) * et + rho_h * bdot * en
-            vp = vh + cross(wh, rp) + vrel
+            rh_ = r - e
+            rpx, rpy, rpz = e * erx + rh_ * esx, e * ery + rh_ * esy, rh_ * esz
+            at = e * om + rh_ * om * cb
+            bn = rh_ * bdot
+            wx, wy, wz = cross3(whx, why, whz, rpx, rpy, rpz)
+            vpx = vhx + wx + at * etx + bn * enx
+            vpy = vhy + wy + at * ety + bn * eny
+            vpz = vhz + wz + bn * enz
             rbar = r / R
             vi = vtip * (lam0 + lam1c * rbar * c + lam1s * rbar * s)
-            ut = dot(vp, et)
-            up = vi * cb + dot(vp, en)
+            ut = vpx * etx + vpy * ety
+            up = vi * cb + vpx * enx + vpy * eny + vpz * enz
             th = theta_k + twist * rbar
             u2 = ut * ut + up * up
-            dfz = half * (th * u2 - (1.0 + dela) * ut * up)
-            dfx = half * (th * ut * up - up * up + dela * u2)
-            df = (dfz * wgt) * en - (dfx * wgt) * et
-            fa += df
-            ma += cross(rp, df)
-            mflap_aero += rho_h * dfz * wgt
-            dt = -df[2]
-            ct += dt
-            cs += dt * rbar * s
-            cc += dt * rbar * c
+            dfz = half * (th * u2 - (1.0 + dela) * ut * up) * wgt
+            dfx = half * (th * ut * up - up * up + dela * u2) * wgt
+            dx, dy, dz = dfz * enx - dfx * etx, dfz * eny - dfx * ety, dfz * enz
+            fax += dx
+            fay += dy
+            faz += dz
+            mx, my, mz = cross3(rpx, rpy, rpz, dx, dy, dz)
+            max_ += mx
+            may += my
+            maz += mz
+            mflap += rh_ * dfz
+            ct -= dz
+            cs -= dz * rbar * s
+            cc -= dz * rbar * c
         # flap equation of blade k: I_beta beta_k'' + C_k . acc = F_k
-        sv1 = (e * sb_) * er + ib * es
-        vv1 = (e * om * sb_ + ib * om * cb) * et + (ib * bdot) * en
-        inert = (sb_ * dot(en, ahub0) + dot(en, cross(wh, cross(wh, sv1)))
-                 + 2.0 * dot(en, cross(wh, vv1))
-                 + e * om * om * sb_ * sbt + ib * om * om * sbt * cb + ib * bdd_kin)
-        fk = mflap_aero - kb * beta - inert + sb_ * dot(en, gh)
-        nbv = T.T @ en
-        ck_ang = sb_ * cross(rh, nbv) + T.T @ cross(sv1, en)
+        s1x, s1y, s1z = e * sbm * erx + ib * esx, e * sbm * ery + ib * esy, ib * esz
+        vt1 = e * om * sbm + ib * om * cb
+        v1x, v1y, v1z = vt1 * etx + ib * bdot * enx, vt1 * ety + ib * bdot * eny, ib * bdot * enz
+        t1x, t1y, t1z = cross3(whx, why, whz, s1x, s1y, s1z)
+        q1x, q1y, q1z = cross3(whx, why, whz, t1x, t1y, t1z)
+        c1x, c1y, c1z = cross3(whx, why, whz, v1x, v1y, v1z)
+        inert = (sbm * (enx * ahx + eny * ahy + enz * ahz)
+                 + (enx * q1x + eny * q1y + enz * q1z)
+                 + 2.0 * (enx * c1x + eny * c1y + enz * c1z)
+                 + e * om * om * sbm * sbt + ib * om * om * sbt * cb + ib * bdd_kin)
+        fk = mflap - kb * beta - inert + sbm * (enx * ghx + eny * ghy + enz * ghz)
+        # body-axis blade normal n_B = T_HB^T e_n, and the angular-acceleration coupling
+        nbx, nby, nbz = ci * enx - si * enz, eny, si * enx + ci * enz
+        k1x, k1y, k1z = cross3(rhx, rhy, rhz, nbx, nby, nbz)
+        k2x, k2y, k2z = cross3(s1x, s1y, s1z, enx, eny, enz)
+        k2bx, k2by, k2bz = ci * k2x - si * k2z, k2y, si * k2x + ci * k2z
         w0 = 1.0 / nb
         w1 = 2.0 * c / nb
         w2 = 2.0 * s / nb
-        flap[0] += w0 * fk
-        flap[1] += w1 * fk
-        flap[2] += w2 * fk
-        for j in range(3):
-            cpl[0, j] += w0 * sb_ * nbv[j]
-            cpl[1, j] += w1 * sb_ * nbv[j]
-            cpl[2, j] += w2 * sb_ * nbv[j]
-            cpl[0, 3 + j] += w0 * ck_ang[j]
-            cpl[1, 3 + j] += w1 * ck_ang[j]
-            cpl[2, 3 + j] += w2 * ck_ang[j]
-        # hub loads of blade k (hub axes, about the hub centre)
-        ak = -et  # flap-hinge axis (positive flap up)
-        mhinge = ma - cross(e * er, fa)
-        mk = ma - dot(ak, mhinge) * ak - (kb * beta) * et
+        out[RO_FLAP + 0] += w0 * fk
+        out[RO_FLAP + 1] += w1 * fk
+        out[RO_FLAP + 2] += w2 * fk
+        ck0, ck1, ck2 = sbm * nbx, sbm * nby, sbm * nbz
+        ck3, ck4, ck5 = sbm * k1x + k2bx, sbm * k1y + k2by, sbm * k1z + k2bz
+        for row, wr in ((0, w0), (1, w1), (2, w2)):
+            base = RO_CPL + 6 * row
+            out[base + 0] += wr * ck0
+            out[base + 1] += wr * ck1
+            out[base + 2] += wr * ck2
+            out[base + 3] += wr * ck3
+            out[base + 4] += wr * ck4
+            out[base + 5] += wr * ck5
+        # hub loads of blade k (hub axes, about the hub centre): the aerodynamic moment less
+        # its flap-hinge component (axis a_k = -e_t, moment taken about the hinge), the spring
+        ex, ey = e * erx, e * ery
+        hx1, hy1, hz1 = cross3(ex, ey, 0.0, fax, fay, faz)
+        mhinge_a = -(etx * (max_ - hx1) + ety * (may - hy1))  # a_k . m_hinge
+        mkx = max_ - mhinge_a * (-etx) - kb * beta * etx
+        mky = may - mhinge_a * (-ety) - kb * beta * ety
+        mkz = maz
         if e > 0.0:
-            sv0 = (e * mb) * er + sb_ * es
-            vv0 = (e * om * mb + sb_ * om * cb) * et + (sb_ * bdot) * en
             # full inertial and gravity force of the blade at its hinge (body accelerations and
             # MBC flap accelerations left out), including the centrifugal tension along the span
-            arel = (-e * om * om * mb) * er + sb_ * (bdd_kin * en - bdot * bdot * es
-                                                     - 2.0 * om * bdot * sbt * et
-                                                     - om * om * cb * er)
-            fin = mb * (gh - ahub0) - cross(wh, cross(wh, sv0)) - 2.0 * cross(wh, vv0) - arel
-            mk += cross(e * er, fin)
-        fh += fa
-        mh += mk
-    fb = T.T @ fh
-    mbv = T.T @ mh + cross(rh, fb)
-    for j in range(3):
-        out[RO_F + j] = fb[j]
-        out[RO_M + j] = mbv[j]
-        out[RO_FLAP + j] = flap[j]
-        for i in range(6):
-            out[RO_CPL + 6 * j + i] = cpl[j, i]
+            s0x, s0y, s0z = e * mb * erx + sbm * esx, e * mb * ery + sbm * esy, sbm * esz
+            vt0 = e * om * mb + sbm * om * cb
+            v0x, v0y, v0z = (vt0 * etx + sbm * bdot * enx, vt0 * ety + sbm * bdot * eny,
+                             sbm * bdot * enz)
+            t0x, t0y, t0z = cross3(whx, why, whz, s0x, s0y, s0z)
+            q0x, q0y, q0z = cross3(whx, why, whz, t0x, t0y, t0z)
+            c0x, c0y, c0z = cross3(whx, why, whz, v0x, v0y, v0z)
+            arx = -e * om * om * mb * erx + sbm * (bdd_kin * enx - bdot * bdot * esx
+                                                   - 2.0 * om * bdot * sbt * etx
+                                                   - om * om * cb * erx)
+            ary = -e * om * om * mb * ery + sbm * (bdd_kin * eny - bdot * bdot * esy
+                                                   - 2.0 * om * bdot * sbt * ety
+                                                   - om * om * cb * ery)
+            arz = sbm * (bdd_kin * enz - bdot * bdot * esz)
+            fix = mb * (ghx - ahx) - q0x - 2.0 * c0x - arx
+            fiy = mb * (ghy - ahy) - q0y - 2.0 * c0y - ary
+            fiz = mb * (ghz - ahz) - q0z - 2.0 * c0z - arz
+            hx2, hy2, hz2 = cross3(ex, ey, 0.0, fix, fiy, fiz)
+            mkx += hx2
+            mky += hy2
+            mkz += hz2
+        fhx += fax
+        fhy += fay
+        fhz += faz
+        mhx += mkx
+        mhy += mky
+        mhz += mkz
+    # back to body axes (T_HB^T) and moments about the CG
+    fbx, fby, fbz = ci * fhx - si * fhz, fhy, si * fhx + ci * fhz
+    mbx, mby, mbz = ci * mhx - si * mhz, mhy, si * mhx + ci * mhz
+    tx, ty, tz = cross3(rhx, rhy, rhz, fbx, fby, fbz)
+    out[RO_F + 0] = fbx
+    out[RO_F + 1] = fby
+    out[RO_F + 2] = fbz
+    out[RO_M + 0] = mbx + tx
+    out[RO_M + 1] = mby + ty
+    out[RO_M + 2] = mbz + tz
     out[RO_CT] = ct / norm_f
     out[RO_CS] = cs / (norm_f * R)
     out[RO_CC] = cc / (norm_f * R)
-    out[RO_POWER] = om * mh[2]
+    out[RO_POWER] = om * mhz
     out[RO_MU] = mu
     out[RO_MUZ] = mu_z
-    out[RO_CHI] = np.arctan2(mu, lam_t)
+    out[RO_CHI] = atan2c(mu, lam_t)
