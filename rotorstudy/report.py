@@ -107,6 +107,14 @@ def write_table3(linear_ds, csv_path, md_path, with_paper=True):
                 p = list(_upper(paper_data.table3_roots(pcol)))
                 cells.append(_fmt(p[i]) if i < len(p) else "")
         lines.append("| " + " | ".join(cells) + " |")
+    lines += ["", "## Our roots with damping ratio and natural frequency", "",
+              "| model | root [rad/s] | damping ratio ζ | natural frequency ωn [rad/s] |",
+              "|---|---|---|---|"]
+    for col in TABLE3_COLUMNS:
+        for s in ours[col]:
+            wn = abs(s)
+            zeta = -s.real / wn if wn > 0 else float("nan")
+            lines.append(f"| {col} | {_fmt(s)} | {zeta:.3f} | {wn:.4g} |")
     _atomic_text(md_path, "\n".join(lines) + "\n")
     return df
 
