@@ -1,12 +1,10 @@
 """Tables and figures from the pipeline's NetCDF files alone (DESIGN §8)."""
 import logging
-import os
-from pathlib import Path
-import tempfile
 
 import numpy as np
 
 from . import paper_data
+from .figures import _atomic_text, _save
 
 log = logging.getLogger(__name__)
 
@@ -17,19 +15,6 @@ TABLE3_COLUMNS = {
     "M3 averaged": ("eig_M3_averaged", "M3 averaged"),
     "M1 reduced": ("eig_M1_reduced", "M1 reduced"),
 }
-
-
-def _atomic_text(path, text):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _upper(roots):
@@ -117,19 +102,6 @@ def write_table3(linear_ds, csv_path, md_path, with_paper=True):
             lines.append(f"| {col} | {_fmt(s)} | {zeta:.3f} | {wn:.4g} |")
     _atomic_text(md_path, "\n".join(lines) + "\n")
     return df
-
-
-def _save(fig, path):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=120)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def eigenvalue_figure(linear_ds, path, with_paper=True):
