@@ -250,36 +250,52 @@ def m4_jacobians(x, u, t, P):
 
 @njit
 def m3_jacobians(x, u, P, n_az, rotor):
-    """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4) by complex step.
+    """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4).
 
-    The quasi-static rotor is solved in complex arithmetic from the (real) warm start ``rotor``,
-    which is updated with the real solution; its converged root carries the derivative.
+    The quasi-static rotor r (inflow and multiblade flap) solves the passage-averaged rotor
+    equations R(x, r, u) = 0; the body derivatives are the averages B(x, r, u). By the implicit
+    function theorem f_x = B_x - B_r R_r^-1 R_x and f_u = B_u - B_r R_r^-1 R_u, with every
+    partial derivative by complex step of the averaged M4 equations (exact). ``rotor`` is the
+    warm start, updated with the real solution.
     """
     h = 1e-30
-    xc = np.empty(N3, dtype=np.complex128)
+    f = m3_rhs(x, u, P, n_az, rotor)
+    xf = np.zeros(N4, dtype=np.complex128)
     uc = np.empty(4, dtype=np.complex128)
     for i in range(N3):
-        xc[i] = x[i]
+        xf[i] = x[i]
+    for i in range(6):
+        xf[_ROTOR_IDX[i]] = rotor[i]
     for i in range(4):
         uc[i] = u[i]
-    f = m3_rhs(x, u, P, n_az, rotor)
-    fx = np.empty((N3, N3))
-    fu = np.empty((N3, 4))
-    rc = np.empty(6, dtype=np.complex128)
-    for j in range(N3 + 4):
+    res = np.empty(6, dtype=np.complex128)
+    body = np.empty(N3, dtype=np.complex128)
+    Rr = np.empty((6, 6))
+    Br = np.empty((N3, 6))
+    Rz = np.empty((6, N3 + 4))
+    Bz = np.empty((N3, N3 + 4))
+    for j in range(6):
+        idx = _ROTOR_IDX[j]
+        xf[idx] = rotor[j] + 1j * h
+        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
+        xf[idx] = rotor[j]
         for i in range(6):
-            rc[i] = rotor[i]
+            Rr[i, j] = res[i].imag / h
+        for i in range(N3):
+            Br[i, j] = body[i].imag / h
+    for j in range(N3 + 4):
         if j < N3:
-            xc[j] = x[j] + 1j * h
+            xf[j] = x[j] + 1j * h
         else:
             uc[j - N3] = u[j - N3] + 1j * h
-        it, nrm, body, nev = m3_rotor_state(xc, uc, P, n_az, rc, 0.0, 3)
+        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
         if j < N3:
-            xc[j] = x[j]
-            for i in range(N3):
-                fx[i, j] = body[i].imag / h
+            xf[j] = x[j]
         else:
             uc[j - N3] = u[j - N3]
-            for i in range(N3):
-                fu[i, j - N3] = body[i].imag / h
-    return f, fx, fu
+        for i in range(6):
+            Rz[i, j] = res[i].imag / h
+        for i in range(N3):
+            Bz[i, j] = body[i].imag / h
+    D = Bz - Br @ np.linalg.solve(Rr, Rz)
+    return f, np.ascontiguousarray(D[:, 0:N3]), np.ascontiguousarray(D[:, N3:N3 + 4])
