@@ -1,5 +1,5 @@
 # rotorstudy pipeline: `snakemake --cores 2` builds the study in config/config.yaml,
-# `snakemake --cores 2 --configfile config/ci.yaml` the reduced grid. Stages: trim, linearize, report (more to come).
+# `snakemake --cores 2 --configfile config/ci.yaml` the reduced grid. Stages: trim, linearize, solve, report.
 import os
 import sys
 
@@ -33,6 +33,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/trim.smk"
 include: "workflow/rules/linearize.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/solve.smk"
 
 
 rule all:
@@ -45,4 +46,6 @@ rule all:
         if "linearize" in config else [],
         expand("results/figures/eigenvalues_{flight}.png",
                flight=config.get("linearize", {}).get("flights", [])),
+        expand("results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc", zip,
+               **solve_wildcards(config)),
     default_target: True

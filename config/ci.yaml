@@ -25,3 +25,47 @@ linearize:
   floquet_steps: 144    # RK4 steps over one revolution for the Floquet monodromy matrix
   table_flight: v60     # Table 3 is given at this flight condition (the paper's rigid-body roots suggest 60 kt)
   flights: [hover, v60]
+
+# Manoeuvres as in config/config.yaml (paper Table 2).
+maneuvers:
+  bobup:
+    type: bobup
+    start: hover
+    amplitude: 15.0       # (Delta h)_max [m]
+    t_entry: 2.0
+    t_finish: 8.0
+    t_final: 10.0
+  slalom:
+    type: slalom
+    start: v60
+    amplitude: 10.0       # (Delta y)_max [m]
+    t_entry: 1.0
+    t_finish: 9.0
+    t_final: 10.0
+  turn:
+    type: turn
+    start: v60
+    amplitude: 90.0       # (Delta psi)_max [deg]
+    t_entry: 2.0
+    t_steady: 5.0
+    t_exit: 9.0
+    t_finish: 12.0
+    t_final: 14.0
+
+# A small grid: NS200-NI4 for both models (M2's flap roots near 90 rad/s need an RK4 step below
+# about 0.02 s; the M1 turn needs about 150 nodes from the impulsive start); short convergence
+# studies (below 40 nodes the bob-up does not converge, as in the paper's Fig. 7).
+solve:
+  tolerance: 1.0e-8
+  max_iterations: 40
+  jacobian: exact
+  reuse: 0
+  broyden: false
+  reduced: exact
+  damping:
+    initial: 1.0
+    minimum: 1.0e-4
+  grids:
+    - {maneuver: [bobup, slalom, turn], model: [M1, M2], ns: 200, ni: 4, start: impulsive}
+  ns_study: {maneuver: bobup, model: M1, ns: [30, 40, 50, 100], ni: 4}
+  ni_study: {maneuver: bobup, model: M1, ns: 50, ni: [2, 4]}

@@ -342,6 +342,74 @@ def _reference_problems(cfg):
     return problems
 
 
+#: keys of a manoeuvre entry that the solver reads (not rotorstudy.maneuvers)
+SOLVER_MANEUVER_KEYS = ("weights", "terminal")
+
+
+def _as_list(value):
+    return list(value) if isinstance(value, list) else [value]
+
+
+def _maneuver_problems(cfg):
+    """Cross-references of the maneuvers and solve sections (the schema cannot see them).
+
+    Each manoeuvre must build (rotorstudy.maneuvers.maneuver_from_config: keys per type, time
+    order, its start a configured flight); every run and study must name configured manoeuvres;
+    one (manoeuvre, model, NS, NI) may have only one start method; a warm start must name another
+    configured run of the same manoeuvre; broyden needs reuse >= 1.
+    """
+    from rotorstudy.maneuvers import maneuver_from_config
+
+    problems = []
+    maneuvers = cfg.get("maneuvers", {})
+    flights = list(cfg["flights"])
+    for name, entry in maneuvers.items():
+        plain = {k: v for k, v in entry.items() if k not in SOLVER_MANEUVER_KEYS}
+        try:
+            maneuver_from_config(name, plain, known_starts=flights)
+        except ValueError as exc:                   # ConfigError is a ValueError
+            problems.append(str(exc))
+    sc = cfg.get("solve")
+    if sc is None:
+        return problems
+    if sc.get("broyden") and sc.get("reuse", 0) < 1:
+        problems.append("solve.broyden: got True; allowed: only with solve.reuse >= 1 "
+                        "(Broyden updates the blocks kept between rebuilds)")
+    damping = sc.get("damping", {})
+    if damping.get("minimum", 0) > damping.get("initial", 1):
+        problems.append(f"solve.damping.minimum: got {damping['minimum']!r}; allowed: at most "
+                        f"solve.damping.initial ({damping['initial']!r})")
+    where = [(f"solve.grids[{i}]", run) for i, run in enumerate(sc.get("grids", []))]
+    where += [(f"solve.{key}", sc[key]) for key in ("ns_study", "ni_study") if key in sc]
+    for path, run in where:
+        for name in _as_list(run["maneuver"]):
+            if name not in maneuvers:
+                problems.append(f"{path}.maneuver: got {name!r}; allowed: one of "
+                                + (", ".join(maneuvers) or "(no maneuvers configured)"))
+    if problems:
+        return problems
+    starts = {}
+    for path, run in where:
+        for key in _expand_run(run):
+            start = key[4]
+            old = starts.setdefault(key[:4], (start, path))
+            if old[0] != start:
+                problems.append(f"{path}: {key[0]} {key[1]}-NS{key[2]}-NI{key[3]} has start "
+                                f"{start!r} here but {old[0]!r} in {old[1]}; one start per "
+                                "solution file")
+    for (man, model, ns, ni), (start, path) in starts.items():
+        if start.startswith("warm:"):
+            ref = start[len("warm:"):]
+            m, rest = ref.split("-NS")
+            rns, rni = (int(v) for v in rest.split("-NI"))
+            if (man, m, rns, rni) == (man, model, ns, ni):
+                problems.append(f"{path}.start: got {start!r}; a solve cannot start from itself")
+            elif (man, m, rns, rni) not in starts:
+                problems.append(f"{path}.start: got {start!r}; allowed: a configured run of "
+                                f"manoeuvre {man!r} (add {m} NS{rns} NI{rni} to solve.grids)")
+    return problems
+
+
 def validate_config(cfg, base_dir=None):
     """Check a study configuration against the schema and the checks it cannot express.
 
@@ -375,6 +443,7 @@ def validate_config(cfg, base_dir=None):
             problems.extend(_error_lines(error, root))
         if not problems:
             problems.extend(_reference_problems(cfg))
+            problems.extend(_maneuver_problems(cfg))
             problems.extend(_file_problems(cfg, base_dir or Path.cwd()))
     if problems:
         head = "invalid configuration" if len(problems) == 1 else (
@@ -431,6 +500,96 @@ def linear_slice(cfg, flight):
     lin = cfg["linearize"]
     out["linearize"] = {"n_azimuth": lin["n_azimuth"], "floquet_steps": lin["floquet_steps"]}
     return out
+
+
+def _expand_run(run):
+    """(maneuver, model, ns, ni, start) tuples of one grids entry or study."""
+    out = []
+    for man in _as_list(run["maneuver"]):
+        for model in _as_list(run["model"]):
+            for ns in _as_list(run["ns"]):
+                for ni in _as_list(run["ni"]):
+                    out.append((man, model, int(ns), int(ni), run.get("start", "impulsive")))
+    return out
+
+
+def solve_runs(cfg, models=None):
+    """Every solve the configuration asks for: the grids and both convergence studies.
+
+    Parameters
+    ----------
+    cfg : dict
+        Validated configuration.
+    models : collection of str, optional
+        Keep only these models (e.g. ``("M1", "M2")`` while M3 and M4 cannot be solved).
+
+    Returns
+    -------
+    list of dict
+        ``{"maneuver", "model", "ns", "ni", "start"}`` in configuration order, each
+        (maneuver, model, ns, ni) once.
+    """
+    sc = cfg.get("solve", {})
+    entries = list(sc.get("grids", [])) + [sc[k] for k in ("ns_study", "ni_study") if k in sc]
+    seen, out = set(), []
+    for entry in entries:
+        for man, model, ns, ni, start in _expand_run(entry):
+            if (man, model, ns, ni) in seen or (models is not None and model not in models):
+                continue
+            seen.add((man, model, ns, ni))
+            out.append({"maneuver": man, "model": model, "ns": ns, "ni": ni, "start": start})
+    return out
+
+
+def solve_wildcards(cfg, models=("M1", "M2")):
+    """Wildcard lists for ``expand(SOLUTION, zip, **solve_wildcards(config))`` in rule all.
+
+    Returns
+    -------
+    dict
+        ``{"maneuver": [...], "model": [...], "ns": [...], "ni": [...]}`` (equal lengths).
+    """
+    runs = solve_runs(cfg, models)
+    return {key: [r[key] for r in runs] for key in ("maneuver", "model", "ns", "ni")}
+
+
+def solve_start(cfg, maneuver, model, ns, ni):
+    """Start method of one solve: ``impulsive`` unless a grids entry says otherwise."""
+    for run in solve_runs(cfg):
+        if (run["maneuver"], run["model"], run["ns"], run["ni"]) == (maneuver, model, int(ns),
+                                                                       int(ni)):
+            return run["start"]
+    return "impulsive"
+
+
+def maneuver_flight(cfg, maneuver):
+    """The trim condition a configured manoeuvre starts from (its ``start``, or the paper's)."""
+    from rotorstudy.maneuvers import PAPER_DEFAULTS
+
+    try:
+        entry = cfg["maneuvers"][maneuver]
+    except KeyError:
+        raise ConfigError(f"maneuvers.{maneuver}: no such manoeuvre; configured: "
+                          + ", ".join(cfg.get("maneuvers", {}))) from None
+    start = entry.get("start", PAPER_DEFAULTS.get(entry.get("type"), {}).get("start"))
+    if start is None:
+        raise ConfigError(f"maneuvers.{maneuver}.start: is required for type {entry['type']!r}")
+    return start
+
+
+def solve_slice(cfg, maneuver):
+    """The part of the configuration one solve of ``maneuver`` depends on.
+
+    Used as the solve rule's ``params`` and hashed into the solution file: the manoeuvre's
+    entry, its start flight, and the solver settings without the lists of runs (so adding a run
+    does not rerun the others). The linear model arrives as an input file.
+    """
+    flight = maneuver_flight(cfg, maneuver)
+    settings = {k: v for k, v in cfg["solve"].items()
+                if k not in ("grids", "ns_study", "ni_study")}
+    return copy.deepcopy({"flights": {flight: cfg["flights"][flight]},
+                          "maneuvers": {maneuver: cfg["maneuvers"][maneuver]},
+                          "solve": settings})
 
 
 def config_hash(cfg):

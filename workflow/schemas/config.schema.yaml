@@ -23,6 +23,25 @@ $defs:
     type: number
     minimum: -30
     maximum: 30
+  reduced_name:
+    description: a reduced rigid-body state of the cost (u v w p q psi_dot phi theta psi x_E y_N h)
+    enum: [u, v, w, p, q, psi_dot, phi, theta, psi, x_E, y_N, h]
+  control_name:
+    description: a control (delta_0 delta_1c delta_1s delta_tr)
+    enum: [delta_0, delta_1c, delta_1s, delta_tr]
+  model:
+    description: rotorcraft model (M1, M2 linear; M3, M4 nonlinear, not solvable yet)
+    enum: [M1, M2, M3, M4]
+  ns:
+    description: number of shooting segments NS [-]
+    type: integer
+    minimum: 1
+    maximum: 100000
+  ni:
+    description: RK4 steps per shooting segment NI [-]
+    type: integer
+    minimum: 1
+    maximum: 1000
 
 properties:
   aircraft:
@@ -102,3 +121,207 @@ properties:
         type: array
         minItems: 1
         items: {$ref: "#/$defs/name"}
+
+  maneuvers:
+    description: >-
+      manoeuvres by name (DESIGN section 6); each is read by rotorstudy.maneuvers.maneuver_from_config
+      (which checks the keys allowed per type, the time order and the start condition), plus the
+      solver-only keys weights and terminal
+    type: object
+    minProperties: 1
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [type]
+      properties:
+        type:
+          description: manoeuvre type (bobup, slalom, turn; polynomial, table for user targets)
+          enum: [bobup, slalom, turn, polynomial, table]
+        start:
+          description: trim condition the manoeuvre starts from (a name from flights)
+          $ref: "#/$defs/name"
+        t_final:
+          description: end of the optimal-control horizon [s]
+          type: number
+          exclusiveMinimum: 0
+          maximum: 600
+        amplitude:
+          description: "(Delta x)_max of Table 2 [m or deg]; user types: scale factor [-]"
+          type: number
+        t_entry:
+          description: manoeuvre entry [s]
+          type: number
+          minimum: 0
+        t_steady:
+          description: start of the steady phase of a turn [s]
+          type: number
+          minimum: 0
+        t_exit:
+          description: start of the exit phase of a turn [s]
+          type: number
+          minimum: 0
+        t_finish:
+          description: manoeuvre finish [s]
+          type: number
+          minimum: 0
+        tracked:
+          description: user types, the reduced state whose change is prescribed
+          $ref: "#/$defs/reduced_name"
+        breakpoints:
+          description: polynomial, strictly increasing breakpoints [s]
+          type: array
+          minItems: 2
+          items: {type: number}
+        coefficients:
+          description: polynomial, one list of ascending-power coefficients per piece
+          type: array
+          minItems: 1
+          items: {type: array, minItems: 1, items: {type: number}}
+        table:
+          description: table, [time s, value] pairs
+          type: array
+          minItems: 2
+          items: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+        interpolation:
+          description: table interpolation
+          enum: [clamped, pchip]
+        angle_unit:
+          description: unit of an angular tracked state's values in config
+          enum: [deg, rad]
+        weights:
+          description: overrides of the diagonal weights of Table 1 (q) and Eq. 17 (r)
+          type: object
+          additionalProperties: false
+          properties:
+            q:
+              description: state weights by reduced-state name [1/(SI unit)^2]
+              type: object
+              propertyNames: {$ref: "#/$defs/reduced_name"}
+              additionalProperties: {type: number, minimum: 0}
+            r:
+              description: control weights by control name [rad^-2]
+              type: object
+              propertyNames: {$ref: "#/$defs/control_name"}
+              additionalProperties: {type: number, exclusiveMinimum: 0}
+        terminal:
+          description: >-
+            reduced states constrained to their target at t_final (default: those with a
+            non-zero weight q)
+          type: array
+          uniqueItems: true
+          items: {$ref: "#/$defs/reduced_name"}
+
+  solve:
+    description: the multiple-shooting solver and the grid of solves (DESIGN section 7)
+    type: object
+    additionalProperties: false
+    required: [tolerance, max_iterations, jacobian, reuse, damping, grids]
+    properties:
+      tolerance:
+        description: convergence tolerance on the scaled maximum norm of the Newton correction [-]
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+      max_iterations:
+        description: Newton iteration limit [-]
+        type: integer
+        minimum: 1
+        maximum: 1000
+      jacobian:
+        description: segment Jacobian blocks, exact (variational equations) or fd (forward differences)
+        enum: [exact, fd]
+      reuse:
+        description: iterations that may keep the blocks of the last rebuild (0 = full Newton) [-]
+        type: integer
+        minimum: 0
+      broyden:
+        description: update kept blocks by Broyden rank-one updates (needs reuse >= 1)
+        type: boolean
+      reduced:
+        description: psi_dot of the cost from the full state (exact) or linearised about trim (linear)
+        enum: [exact, linear]
+      damping:
+        description: damped Newton (NLEQ-ERR) settings
+        type: object
+        additionalProperties: false
+        required: [initial, minimum]
+        properties:
+          initial:
+            description: first damping factor alpha_0 [-]
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+          minimum:
+            description: smallest damping factor before the solve is declared diverged [-]
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+      control_limits_deg:
+        description: optional full-control limits [min, max] by control name [deg] (clipped control law)
+        type: object
+        propertyNames: {$ref: "#/$defs/control_name"}
+        additionalProperties:
+          description: "[min, max] of the full control [deg]"
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: number, minimum: -90, maximum: 90}
+      grids:
+        description: >-
+          solves to run; each entry names one or more manoeuvres and models, expanded as their
+          product, on one grid
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [maneuver, model, ns, ni]
+          properties:
+            maneuver:
+              description: a manoeuvre name from maneuvers, or a list of them
+              type: [string, array]
+              pattern: "^[A-Za-z0-9_]+$"
+              minItems: 1
+              items: {$ref: "#/$defs/name"}
+            model:
+              description: a model (M1, M2; M3, M4 later), or a list of them
+              type: [string, array]
+              pattern: "^M[1-4]$"
+              minItems: 1
+              items: {$ref: "#/$defs/model"}
+            ns: {$ref: "#/$defs/ns"}
+            ni: {$ref: "#/$defs/ni"}
+            start:
+              description: >-
+                initial guess: impulsive (every node at trim) or warm:MODEL-NSx-NIy (the solution of
+                the same manoeuvre on that model and grid, which must also be configured)
+              type: string
+              pattern: "^(impulsive|warm:M[1-4]-NS[0-9]+-NI[0-9]+)$"
+      ns_study:
+        description: convergence study in the number of shooting segments (paper Fig. 7)
+        type: object
+        additionalProperties: false
+        required: [maneuver, model, ns, ni]
+        properties:
+          maneuver: {$ref: "#/$defs/name", description: manoeuvre (a name from maneuvers)}
+          model: {$ref: "#/$defs/model"}
+          ns:
+            description: numbers of shooting segments [-]
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/ns"}
+          ni: {$ref: "#/$defs/ni"}
+      ni_study:
+        description: convergence study in the number of RK4 steps per segment (paper Fig. 8)
+        type: object
+        additionalProperties: false
+        required: [maneuver, model, ns, ni]
+        properties:
+          maneuver: {$ref: "#/$defs/name", description: manoeuvre (a name from maneuvers)}
+          model: {$ref: "#/$defs/model"}
+          ns: {$ref: "#/$defs/ns"}
+          ni:
+            description: numbers of RK4 steps per segment [-]
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/ni"}

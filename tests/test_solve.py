@@ -1,0 +1,175 @@
+"""The solve stage: solve.run's dataset (DESIGN §8), its failure records, warm starts, and the
+maneuvers/solve configuration (schema, cross-references, slices, the runs rule all builds)."""
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from rotorstudy import io, solve
+from rotorstudy.config import (
+    load_config, maneuver_flight, solve_runs, solve_slice, solve_start, solve_wildcards,
+    validate_config,
+)
+from rotorstudy.errors import ConfigError
+from rotorstudy.states import CONTROL_NAMES, STATE_NAMES
+from rotorstudy.testing import synthetic_linear_dataset
+
+ROOT = Path(__file__).resolve().parents[1]
+CI = yaml.safe_load((ROOT / "config" / "ci.yaml").read_text())
+FULL = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def cfg_with(**solve_overrides):
+    cfg = copy.deepcopy(CI)
+    cfg["solve"].update(solve_overrides)
+    return cfg
+
+
+@pytest.fixture(scope="module")
+def hover_lin():
+    return synthetic_linear_dataset(speed=0.0, flight="hover")
+
+
+@pytest.fixture(scope="module")
+def bobup_m1(hover_lin):
+    return solve.run(CI, "bobup", "M1", 40, 4, hover_lin)
+
+
+def test_dataset_contract(bobup_m1, tmp_path):
+    ds = bobup_m1
+    assert set(ds.dims) >= {"time", "node", "iteration", "state", "control", "tracked"}
+    assert ds.costate.dims == ("time", "state")          # costates labelled by their state
+    assert ds.sizes["time"] == 40 * 4 + 1 and ds.sizes["node"] == 41
+    assert list(ds.state.values) == list(STATE_NAMES[:12]) + ["x_CO"]
+    assert list(ds.control.values) == list(CONTROL_NAMES)
+    assert list(ds.tracked.values) == ["h"]
+    for name in ("x", "costate", "u", "target", "residual", "step", "damping"):
+        assert name in ds
+    a = ds.attrs
+    assert a["converged"] == 1 and a["reason"] == "converged" and a["start"] == "impulsive"
+    assert (a["model"], a["ns"], a["ni"], a["maneuver"]) == ("M1", 40, 4, "bobup")
+    for key in ("iterations", "cost", "seconds_per_iteration", "calls_per_iteration",
+                "call_ratio"):
+        assert np.isfinite(a[key])
+    assert ds.sizes["iteration"] == a["iterations"] + 1
+    # full states: the trim added back; the bob-up climbs 15 m above the trim altitude
+    lin = synthetic_linear_dataset(speed=0.0)
+    np.testing.assert_allclose(ds.x.isel(time=0).values[:12], lin.x_trim.values[:12], atol=1e-12)
+    assert float(ds.x.sel(state="h").isel(time=-1)) == pytest.approx(
+        float(lin.x_trim.sel(state="h")) + 15.0, abs=1e-8)
+    assert float(ds.target.sel(tracked="h").isel(time=-1)) == pytest.approx(
+        float(lin.x_trim.sel(state="h")) + 15.0)
+    np.testing.assert_allclose(ds.u.isel(time=-1).values, lin.u_trim.values, atol=1e-3)
+    assert float(np.abs(ds.hamiltonian_gradient).max()) < 1e-9
+    assert a["cost"] == pytest.approx(float(ds.x.sel(state="x_CO").isel(time=-1)))
+    # CF metadata everywhere, and the file round-trips
+    path = io.write_dataset(ds, tmp_path / "s.nc", config=solve_slice(CI, "bobup"))
+    back = io.read_dataset(path, expect_vars=("x", "costate", "u"),
+                           config=solve_slice(CI, "bobup"))
+    np.testing.assert_array_equal(back.x.values, ds.x.values)
+    assert back.attrs["converged"] == 1
+
+
+def test_failures_still_make_flagged_datasets(hover_lin, tmp_path):
+    ds = solve.run(cfg_with(max_iterations=1), "bobup", "M1", 40, 4, hover_lin)
+    assert ds.attrs["converged"] == 0 and ds.attrs["reason"] == "too many iterations"
+    io.write_dataset(ds, tmp_path / "a.nc")
+    bad = hover_lin.copy(deep=True)
+    bad["A_M1"][0, 0] = 1e4
+    ds = solve.run(CI, "bobup", "M1", 4, 5, bad)
+    assert ds.attrs["converged"] == 0 and ds.attrs["reason"] == "integration blew up"
+    assert ds.attrs["failed_iteration"] == 0
+    io.write_dataset(ds, tmp_path / "b.nc")
+    nob = hover_lin.copy(deep=True)
+    nob["B_M1"][:] = 0.0
+    ds = solve.run(CI, "bobup", "M1", 20, 2, nob)
+    assert ds.attrs["converged"] == 0 and ds.attrs["reason"] == "singular Jacobian"
+    io.write_dataset(ds, tmp_path / "c.nc")
+
+
+def test_warm_start_from_file_and_m1_to_m2(bobup_m1, hover_lin, tmp_path):
+    path = io.write_dataset(bobup_m1, tmp_path / "M1-NS40-NI4.nc")
+    ds = solve.run(CI, "bobup", "M1", 60, 4, hover_lin, start=f"warm:{path}")
+    assert ds.attrs["start"] == "warm:M1-NS40-NI4.nc" and ds.attrs["converged"] == 1
+    assert ds.attrs["iterations"] <= bobup_m1.attrs["iterations"]
+    # M2 from the M1 solution: rotor states from their quasi-static values
+    m2 = solve.run(CI, "bobup", "M2", 100, 6, hover_lin, start=bobup_m1)
+    cold = solve.run(CI, "bobup", "M2", 100, 6, hover_lin)
+    assert m2.attrs["converged"] == 1 and cold.attrs["converged"] == 1
+    assert m2.attrs["iterations"] <= cold.attrs["iterations"]
+    assert m2.attrs["cost"] == pytest.approx(cold.attrs["cost"], rel=1e-8)
+
+
+def test_models_and_starts_checked(hover_lin):
+    with pytest.raises(NotImplementedError, match="M4"):
+        solve.run(CI, "bobup", "M4", 10, 2, hover_lin)
+    with pytest.raises(ValueError, match="start"):
+        solve.run(CI, "bobup", "M1", 10, 2, hover_lin, start="cold")
+
+
+def test_solver_options_from_config():
+    opts = solve.solver_options(cfg_with(jacobian="fd", reuse=2, broyden=True))
+    assert opts["jacobian"] == "fd" and opts["reuse"] == 2 and opts["broyden"] is True
+    assert opts["tol"] == CI["solve"]["tolerance"]
+
+
+# ------------------------------------------------------------------------- configuration
+def test_runs_and_wildcards_of_the_committed_configs():
+    runs = solve_runs(load_config(ROOT / "config" / "config.yaml", base_dir=ROOT))
+    keys = {(r["maneuver"], r["model"], r["ns"], r["ni"]) for r in runs}
+    assert len(keys) == len(runs)
+    for man in ("bobup", "slalom", "turn"):
+        for model in ("M1", "M2"):
+            assert (man, model, 1500, 6) in keys
+    assert {("bobup", "M1", ns, 6) for ns in (20, 30, 40, 50, 100, 200)} <= keys
+    assert {("bobup", "M1", 50, ni) for ni in (2, 4, 6, 8)} <= keys
+    w = solve_wildcards(CI)
+    assert len(set(map(len, w.values()))) == 1 and set(w["model"]) == {"M1", "M2"}
+    assert solve_start(CI, "bobup", "M1", "100", "4") == "impulsive"
+    assert maneuver_flight(CI, "turn") == "v60" and maneuver_flight(CI, "bobup") == "hover"
+    sl = solve_slice(CI, "turn")
+    assert set(sl) == {"flights", "maneuvers", "solve"} and list(sl["flights"]) == ["v60"]
+    assert "grids" not in sl["solve"]
+
+
+def test_models_m3_m4_allowed_by_schema_but_not_built():
+    cfg = copy.deepcopy(CI)
+    cfg["solve"]["grids"].append({"maneuver": "bobup", "model": "M4", "ns": 1500, "ni": 6})
+    validate_config(cfg, base_dir=ROOT)
+    assert "M4" not in solve_wildcards(cfg)["model"]
+
+
+@pytest.mark.parametrize("mutate, match", [
+    (lambda c: c["maneuvers"]["bobup"].update(start="v80"), r"maneuvers\.bobup\.start"),
+    (lambda c: c["solve"]["grids"][0].update(maneuver=["bobup", "loop"]),
+     r"solve\.grids\[0\]\.maneuver: got 'loop'"),
+    (lambda c: c["solve"]["ns_study"].update(maneuver="loop"), r"solve\.ns_study\.maneuver"),
+    (lambda c: c["solve"]["grids"].append({"maneuver": "bobup", "model": "M1", "ns": 100,
+                                            "ni": 4, "start": "warm:M2-NS10-NI4"}),
+     "one start per solution file"),
+    (lambda c: c["solve"]["grids"].append({"maneuver": "bobup", "model": "M2", "ns": 300,
+                                            "ni": 4, "start": "warm:M1-NS999-NI4"}),
+     r"add M1 NS999 NI4"),
+    (lambda c: c["maneuvers"]["turn"].update(weights={"q": {"psi": -1.0}}),
+     r"maneuvers\.turn\.weights\.q\.psi"),
+    (lambda c: c["solve"].update(broyden=True), r"solve\.broyden"),
+])
+def test_cross_reference_errors(mutate, match):
+    cfg = copy.deepcopy(CI)
+    mutate(cfg)
+    with pytest.raises(ConfigError, match=match):
+        validate_config(cfg, base_dir=ROOT)
+
+
+def test_weights_and_terminal_overrides_reach_the_problem(hover_lin):
+    cfg = copy.deepcopy(CI)
+    cfg["maneuvers"]["bobup"]["weights"] = {"q": {"h": 60.0}, "r": {"delta_0": 1800.0}}
+    cfg["maneuvers"]["bobup"]["terminal"] = ["h", "w", "u", "v"]
+    validate_config(cfg, base_dir=ROOT)
+    ds = solve.run(cfg, "bobup", "M1", 40, 4, hover_lin)
+    assert float(ds.q_weight.sel(reduced_state="h")) == 60.0
+    assert float(ds.r_weight.sel(control="delta_0")) == 1800.0
+    assert ds.attrs["terminal"] == "u v w h"
+    assert ds.attrs["converged"] == 1
