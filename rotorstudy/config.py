@@ -541,7 +541,7 @@ def solve_runs(cfg, models=None):
     return out
 
 
-def solve_wildcards(cfg, models=("M1", "M2")):
+def solve_wildcards(cfg, models=("M1", "M2", "M3", "M4")):
     """Wildcard lists for ``expand(SOLUTION, zip, **solve_wildcards(config))`` in rule all.
 
     Returns
@@ -587,7 +587,7 @@ def solve_slice(cfg, maneuver):
     flight = maneuver_flight(cfg, maneuver)
     settings = {k: v for k, v in cfg["solve"].items()
                 if k not in ("grids", "ns_study", "ni_study")}
-    return copy.deepcopy({"flights": {flight: cfg["flights"][flight]},
+    return copy.deepcopy({"aircraft": cfg["aircraft"], "flights": {flight: cfg["flights"][flight]},
                           "maneuvers": {maneuver: cfg["maneuvers"][maneuver]},
                           "solve": settings})
 

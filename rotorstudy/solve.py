@@ -172,14 +172,20 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
     ValueError
         For an unknown manoeuvre, model or start method.
     """
-    if model not in LINEAR_MODELS:
-        if model in ("M3", "M4"):
-            raise NotImplementedError(f"solves with the nonlinear model {model} are not "
-                                      "implemented yet (linear models: M1, M2)")
-        raise ValueError(f"unknown model {model!r}; allowed: M1, M2 (M3, M4 later)")
-    A, B, x_trim, u_trim, names = load_linear_model(linear_ds, model)
-    prob = problem_from_config(config, maneuver_name, A, B, x_trim, u_trim, names)
-    solver = MultipleShooting(prob, int(ns), int(ni), threads=threads, **solver_options(config))
+    options = solver_options(config)
+    if model in LINEAR_MODELS:
+        A, B, x_trim, u_trim, names = load_linear_model(linear_ds, model)
+        prob = problem_from_config(config, maneuver_name, A, B, x_trim, u_trim, names)
+    elif model in NONLINEAR_BASE:
+        prob = nonlinear_problem(config, maneuver_name, model, linear_ds)
+        # assumption: the nonlinear models' segment blocks come from finite differences of the
+        # segment integration (exact blocks need second derivatives: not implemented yet)
+        options["jacobian"] = "fd"
+    else:
+        raise ValueError(f"model: got {model!r}; allowed: M1, M2, M3, M4")
+    names = prob.state_names
+    x_trim = prob.x_trim
+    solver = MultipleShooting(prob, int(ns), int(ni), threads=threads, **options)
     Z0, start_label = None, "impulsive"
     if isinstance(start, xr.Dataset):
         Z0 = warm_start_nodes(prob, start, solver.t_nodes)
@@ -210,6 +216,32 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
     return ds
 
 
+#: the linear model whose states, trim and matrices a nonlinear model's problem is built on
+NONLINEAR_BASE = {"M3": "M1", "M4": "M2"}
+
+
+def nonlinear_problem(config, maneuver_name, model, linear_ds):
+    """The :class:`rotorstudy.ocp_nl.NonlinearTrackingProblem` of a configured manoeuvre.
+
+    The weights, terminal constraints and trim are those of the linear problem of the model with
+    the same states (M1 for M3, M2 for M4), read from the same linearisation file; M3's
+    quasi-static rotor starts every stage from the trim rotor state of that file.
+    """
+    from rotorstudy.aircraft import load_aircraft
+    from rotorstudy.ocp_nl import NonlinearTrackingProblem
+
+    A, B, x_trim, u_trim, names = load_linear_model(linear_ds, NONLINEAR_BASE[model])
+    base = problem_from_config(config, maneuver_name, A, B, x_trim, u_trim, names)
+    if base.clip:
+        raise ValueError("solve.control_limits_deg: control limits are not implemented for the "
+                         "nonlinear models M3, M4; allowed: no limits")
+    x21 = linear_ds["x_trim"].values
+    rotor = x21[[12, 13, 14, 18, 19, 20]]
+    return NonlinearTrackingProblem(load_aircraft(config["aircraft"]), model, A, B, x_trim,
+                                    u_trim, names, base.maneuver, q=base.q, r=base.r,
+                                    terminal=base.terminal, rotor_trim=rotor)
+
+
 def _dataset(prob, solver, res, model, maneuver_name, start_label):
     n = prob.n
     man = prob.maneuver
@@ -224,7 +256,10 @@ def _dataset(prob, solver, res, model, maneuver_name, start_label):
     tidx = [REDUCED_NAMES.index(k) for k in tracked]
     target = prob.target(t)
     reduced = prob.reduced(t, res.y[:, :n])
-    hu = prob.hamiltonian_gradient(z, res.u)
+    if hasattr(prob, "hamiltonian_gradient_along"):
+        hu = prob.hamiltonian_gradient_along(t, z, res.u)
+    else:
+        hu = prob.hamiltonian_gradient(z, res.u)
     # residual per node at the final nodes: initial conditions at node 0, jump into node j
     F, _ = solver.residual(res.Z)
     node_res = np.full(solver.ns + 1, np.nan)
@@ -265,7 +300,7 @@ def _dataset(prob, solver, res, model, maneuver_name, start_label):
         "reduced_unit": _var("reduced_state", [_REDUCED_UNITS[k] for k in REDUCED_NAMES], "1",
                              "unit of each reduced state"),
         "hamiltonian_gradient": _var(("time", "control"), hu, "rad-1",
-                                     "dH/du = B^T lambda_x + lambda_CO R u (zero at optimum)"),
+                                     "dH/du = f_u^T lambda_x + lambda_CO R u (zero at optimum)"),
         "node_time": _var("node", res.t_nodes, "s", "time of each shooting node"),
         "node_residual": _var("node", node_res, "SI (mixed)",
                               "max |jump into the node| at the final iterate (node 0: initial "

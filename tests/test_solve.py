@@ -103,8 +103,8 @@ def test_warm_start_from_file_and_m1_to_m2(bobup_m1, hover_lin, tmp_path):
 
 
 def test_models_and_starts_checked(hover_lin):
-    with pytest.raises(NotImplementedError, match="M4"):
-        solve.run(CI, "bobup", "M4", 10, 2, hover_lin)
+    with pytest.raises(ValueError, match="model"):
+        solve.run(CI, "bobup", "M5", 10, 2, hover_lin)
     with pytest.raises(ValueError, match="start"):
         solve.run(CI, "bobup", "M1", 10, 2, hover_lin, start="cold")
 
@@ -130,15 +130,16 @@ def test_runs_and_wildcards_of_the_committed_configs():
     assert solve_start(CI, "bobup", "M1", "100", "4") == "impulsive"
     assert maneuver_flight(CI, "turn") == "v60" and maneuver_flight(CI, "bobup") == "hover"
     sl = solve_slice(CI, "turn")
-    assert set(sl) == {"flights", "maneuvers", "solve"} and list(sl["flights"]) == ["v60"]
+    assert set(sl) == {"aircraft", "flights", "maneuvers", "solve"}
+    assert list(sl["flights"]) == ["v60"]
     assert "grids" not in sl["solve"]
 
 
-def test_models_m3_m4_allowed_by_schema_but_not_built():
+def test_models_m3_m4_in_a_grid_are_built():
     cfg = copy.deepcopy(CI)
     cfg["solve"]["grids"].append({"maneuver": "bobup", "model": "M4", "ns": 1500, "ni": 6})
     validate_config(cfg, base_dir=ROOT)
-    assert "M4" not in solve_wildcards(cfg)["model"]
+    assert "M4" in solve_wildcards(cfg)["model"]
 
 
 @pytest.mark.parametrize("mutate, match", [
