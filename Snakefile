@@ -34,6 +34,7 @@ include: "workflow/rules/trim.smk"
 include: "workflow/rules/linearize.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/solve.smk"
+include: "workflow/rules/figures.smk"
 
 
 rule all:
@@ -48,4 +49,7 @@ rule all:
                flight=config.get("linearize", {}).get("flights", [])),
         expand("results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc", zip,
                **solve_wildcards(config)),
+        expand("results/figures/{fig}.png", fig=configured_figures()),
+        expand("results/tables/iteration_cost.{ext}", ext=("csv", "md"))
+        if solution_paths(config, "grids", "bobup") else [],
     default_target: True

@@ -541,6 +541,26 @@ def solve_runs(cfg, models=None):
     return out
 
 
+SOLUTION_PATH = "results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc"
+
+
+def solution_paths(cfg, source, maneuver=None):
+    """Solution files of one part of ``solve``: ``source`` is ``"grids"`` (then only the runs of
+    ``maneuver``), ``"ns_study"`` or ``"ni_study"``; in configuration order, each once."""
+    sc = cfg.get("solve", {})
+    entries = list(sc.get("grids", [])) if source == "grids" else (
+        [sc[source]] if source in sc else [])
+    out = []
+    for entry in entries:
+        for man, model, ns, ni, _ in _expand_run(entry):
+            if maneuver is not None and man != maneuver:
+                continue
+            path = SOLUTION_PATH.format(maneuver=man, model=model, ns=ns, ni=ni)
+            if path not in out:
+                out.append(path)
+    return out
+
+
 def solve_wildcards(cfg, models=("M1", "M2", "M3", "M4")):
     """Wildcard lists for ``expand(SOLUTION, zip, **solve_wildcards(config))`` in rule all.
 
