@@ -558,6 +558,16 @@ class MultipleShooting:
         log.info("it %3d  residual %.3e  step %9s  damping %6s  %7.2f s", 0, hist_res[0], "-",
                  "-", time.perf_counter() - t_start)
 
+        def finish(Z_new, norm_dz, rebuilt, t_it):
+            """Accept a final correction: residual, record, converged or blown up."""
+            F_new, ends_new = self.residual(Z_new)
+            self._record(hist_res, hist_step, hist_damp, hist_rebuilt, times, F_new, norm_dz,
+                         1.0, rebuilt, t_it, k, t_start)
+            if F_new is None:
+                return (Z_new, F_new, ends_new, BLEW_UP,
+                        f"the integration blew up at iteration {k}", k)
+            return Z_new, F_new, ends_new, CONVERGED, f"converged in {k} iterations", failed_at
+
         alpha = self.damping_initial
         lu = G = None
         kept = 0                       # iterations since the last rebuild
@@ -606,18 +616,9 @@ class MultipleShooting:
                     else 1.0
                 alpha = min(1.0, mu)
             if _max(dZ, scale) <= self.tol:
-                Z = Z + dZ
-                F, ends = self.residual(Z)
-                nfev += calls
                 alpha = 1.0
-                self._record(hist_res, hist_step, hist_damp, hist_rebuilt, times, F, norm_dz,
-                             alpha, rebuilt, t_it, k, t_start)
-                if F is None:
-                    status, failed_at = BLEW_UP, k
-                    message = f"the integration blew up at iteration {k}"
-                else:
-                    status = CONVERGED
-                    message = f"converged in {k} iterations"
+                Z, F, ends, status, message, failed_at = finish(Z + dZ, norm_dz, rebuilt, t_it)
+                nfev += calls
                 break
             # damping loop (restricted natural monotonicity test)
             accepted = None
@@ -669,17 +670,8 @@ class MultipleShooting:
             Z, F, ends = Zt, Ft, ends_t
             prev = (norm_dz, norm_bar, dZbar, alpha)
             if alpha == 1.0 and _max(dZbar, scale) <= self.tol:
-                Z = Z + dZbar
-                F, ends = self.residual(Z)
+                Z, F, ends, status, message, failed_at = finish(Z + dZbar, norm_dz, rebuilt, t_it)
                 nfev += calls
-                self._record(hist_res, hist_step, hist_damp, hist_rebuilt, times, F, norm_dz,
-                             alpha, rebuilt, t_it, k, t_start)
-                if F is None:
-                    status, failed_at = BLEW_UP, k
-                    message = f"the integration blew up at iteration {k}"
-                else:
-                    status = CONVERGED
-                    message = f"converged in {k} iterations"
                 break
             if not rebuilt and theta > 0.5:
                 force_rebuild = True            # slow contraction on kept blocks
