@@ -66,5 +66,8 @@ solve:
     minimum: 1.0e-4       # below this the solve is declared diverged
   grids:
     - {maneuver: [bobup, slalom, turn], model: [M1, M2], ns: 1500, ni: 6, start: impulsive}
+    # M4 (nonlinear, 21 states) warm-started from the M2 solution; finite-difference segment
+    # blocks (exact blocks for M4 are not implemented yet): about 4 minutes per Newton iteration
+    - {maneuver: bobup, model: M4, ns: 1500, ni: 6, start: "warm:M2-NS1500-NI6"}
   ns_study: {maneuver: bobup, model: M1, ns: [20, 30, 40, 50, 100, 200], ni: 6}
   ni_study: {maneuver: bobup, model: M1, ns: 50, ni: [2, 4, 6, 8]}
