@@ -27,7 +27,6 @@ from . import linearize_core as lc
 from . import stability
 from .kernels.integrate import rk4_m4
 from .kernels.models import m3_rhs, m4_implicit, m4_rhs
-from .kernels import params as kp
 from .states import N_RIGID, STATE_NAMES
 
 log = logging.getLogger(__name__)

@@ -45,8 +45,8 @@ def test_hover_thrust_balances_weight_and_download(bo105, trim_hover):
 
     xd, dg = np.empty(21), np.empty(D_SIZE)
     m4_rhs_diag(trim_hover.x, trim_hover.u, 0.0, ac.params, xd, dg)
-    its, th, ph = ac["shaft_tilt"], trim_hover.x[7], trim_hover.x[6]
-    # thrust along the shaft, up; its earth-vertical component
+    its = ac["shaft_tilt"]
+    # thrust along the shaft, up
     t_shaft = -(dg[D_FROTOR + 2] * np.cos(its) - dg[D_FROTOR] * np.sin(its))
     assert t_shaft > 0.98 * ac.weight
 

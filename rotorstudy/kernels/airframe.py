@@ -4,8 +4,7 @@ import numpy as np
 from .inflow import atan2c
 from .jit import njit
 from .params import (
-    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FWASH,
-    P_FX, P_FY, P_FZ, P_OMTR, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
+    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FX, P_FY, P_FZ, P_OMTR, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
 )
 
 

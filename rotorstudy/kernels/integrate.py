@@ -2,7 +2,7 @@
 import numpy as np
 
 from .jit import njit
-from .models import N4, m4_rhs
+from .models import m4_rhs
 
 
 @njit

@@ -26,25 +26,6 @@ def gravity_components(phi, theta, g):
 
 
 @njit
-def body_to_earth(phi, theta, psi):
-    """Direction cosine matrix taking body-axis vectors to earth (north-east-down-like) axes."""
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, st = np.cos(theta), np.sin(theta)
-    cp, sp = np.cos(psi), np.sin(psi)
-    T = np.empty((3, 3))
-    T[0, 0] = ct * cp
-    T[0, 1] = sf * st * cp - cf * sp
-    T[0, 2] = cf * st * cp + sf * sp
-    T[1, 0] = ct * sp
-    T[1, 1] = sf * st * sp + cf * cp
-    T[1, 2] = cf * st * sp - sf * cp
-    T[2, 0] = -st
-    T[2, 1] = sf * ct
-    T[2, 2] = cf * ct
-    return T
-
-
-@njit
 def rigid_body_accelerations(x, force, moment, P, out):
     """Body accelerations [udot vdot wdot pdot qdot rdot] from total external loads.
 
