@@ -25,16 +25,20 @@ __all__ = [
 ]
 
 
-def _sort_order(eigs):
-    """Indices that sort ``eigs`` by |s|, then Im(s), then Re(s).
+def _modulus(eigs):
+    """|s| from (Re s, |Im s|): bit-identical for the two members of an exact conjugate pair.
 
-    |s| is computed from (Re s, |Im s|), which is bit-identical for the two members of an exact
-    complex-conjugate pair, so a pair is never split by round-off in the modulus.
+    The one modulus used both to sort and as the natural frequency of :func:`damp`, so sorted
+    frequencies never step down by a rounding difference between two ways of computing |s|.
     """
+    return np.hypot(eigs.real, np.abs(eigs.imag))
+
+
+def _sort_order(eigs):
+    """Indices that sort ``eigs`` by |s| (:func:`_modulus`), then Im(s), then Re(s)."""
     eigs = np.asarray(eigs, dtype=complex).ravel()
-    mod = np.hypot(eigs.real, np.abs(eigs.imag))
     # np.lexsort sorts by the last key first
-    return np.lexsort((eigs.real, eigs.imag, mod))
+    return np.lexsort((eigs.real, eigs.imag, _modulus(eigs)))
 
 
 def sort_eigenvalues(eigs):
@@ -100,7 +104,7 @@ def damp(eigs, sort=True):
     eigs = np.asarray(eigs, dtype=complex).ravel()
     if sort:
         eigs = sort_eigenvalues(eigs)
-    wn = np.abs(eigs)
+    wn = _modulus(eigs)
     zeta = np.full(wn.shape, np.nan)
     nz = wn > 0.0
     zeta[nz] = -eigs.real[nz] / wn[nz]
