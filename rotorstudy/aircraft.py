@@ -25,6 +25,7 @@ SCHEMA = {
         "hinge_offset_ratio": ("ratio", None), "root_cutout_ratio": ("ratio", None),
         "hub_height": ("real", None), "cg_ahead_of_hub": ("real", None),
         "shaft_tilt": ("real", None), "n_gauss": ("int", (2, 40)),
+        "rotor_time_factor": ("pos", None),
     },
     "tail_rotor": {
         "radius": ("pos", None), "gear_ratio": ("pos", None), "solidity": ("pos", None),
@@ -196,7 +197,7 @@ def build_parameters(clean):
         "root_cutout": mr["root_cutout_ratio"],
         # hub position relative to the CG: the CG is ahead of the hub, the hub above the CG
         "x_hub": -mr["cg_ahead_of_hub"], "y_hub": 0.0, "z_hub": -mr["hub_height"],
-        "shaft_tilt": mr["shaft_tilt"],
+        "shaft_tilt": mr["shaft_tilt"], "rotor_time_factor": mr["rotor_time_factor"],
         "R_tr": tr["radius"], "Omega_tr": tr["gear_ratio"] * mr["omega"],
         "solidity_tr": tr["solidity"], "a0_tr": tr["lift_slope"], "delta0_tr": tr["delta0"],
         "delta2_tr": tr["delta2"], "x_tr": -tr["x_aft"], "z_tr": -tr["height"],

@@ -34,6 +34,7 @@ main_rotor:
   cg_ahead_of_hub: 0.080  # m             Padfield, CG ahead of the rotor reference point
   shaft_tilt: 0.05236     # rad           Padfield, 3 deg forward
   n_gauss: 8              # -             Gauss-Legendre points along the span (numerics)
+  rotor_time_factor: 1.0 # -             multiplies the rotor states' derivatives (1: the physical model; large: quasi-static rotor, a numerical experiment)
 
 tail_rotor:
   radius: 0.95            # m             Padfield

@@ -17,12 +17,25 @@ import numpy as np
 from .airframe import empennage, fuselage, tail_rotor
 from .inflow import inflow_rates
 from .jit import njit
-from .params import P_FWASH, P_G, P_IBETA, P_NB, P_OMEGA, P_R
+from .params import P_FWASH, P_G, P_IBETA, P_KROTOR, P_NB, P_OMEGA, P_R
 from .rigidbody import gravity_body, kinematics, rigid_body_accelerations
 from .rotor import (
     RO_CC, RO_CHI, RO_CPL, RO_CS, RO_CT, RO_F, RO_FLAP, RO_M, RO_MU, RO_MUZ, RO_POWER,
     RO_SIZE, main_rotor,
 )
+
+@njit
+def solve_or_nan(A, b):
+    """np.linalg.solve(A, b), or NaN of b's shape when A or b is not finite or A is singular.
+
+    Inside an integration a state that blew up must propagate as NaN (the solver then reports
+    "integration blew up"), not raise from LAPACK's finiteness check.
+    """
+    if np.isfinite(A).all() and np.isfinite(b).all():
+        if abs(np.linalg.det(A)) > 0.0:
+            return np.ascontiguousarray(np.linalg.solve(A, b))
+    return b * np.nan
+
 
 # diagnostics layout
 D_CT, D_POWER_MR, D_POWER_TR, D_THRUST_TR, D_MU, D_CHI = 0, 1, 2, 3, 4, 5
@@ -64,6 +77,13 @@ def m4_rhs_diag(x, u, t, P, xdot, diag):
             s -= ro[RO_CPL + 6 * j + i] * acc[i]
         xdot[15 + j] = s / ib
         xdot[18 + j] = x[15 + j]
+    # rotor_time_factor k (1: the physical model) speeds the rotor states up: their derivatives
+    # times k. For large k the rotor sits on its equilibrium (inflow rates, flap rates and flap
+    # accelerations zero), which is M3's quasi-static rotor: a numerical experiment (test).
+    k = P[P_KROTOR]
+    if k != 1.0:
+        for i in range(12, N4):
+            xdot[i] = k * xdot[i]
     diag[D_CT] = ro[RO_CT]
     diag[D_POWER_MR] = ro[RO_POWER]
     diag[D_POWER_TR] = power_tr
@@ -150,6 +170,11 @@ def _scaled_norm(res, om):
     return np.sqrt(s)
 
 
+#: scaled rotor residual below which a step that does not reduce it means the rounding floor
+#: is reached (measured floor: 2e-13 in hover, 4e-12 at 60 kt)
+NOISE_FLOOR = 1e-10
+
+
 @njit
 def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
     """Solve the quasi-static rotor of M3 in place (rotor = [lam0, lam1c, lam1s, b0, b1c, b1s]).
@@ -183,7 +208,7 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
             xf[idx] = old
             for i in range(6):
                 J[i, j] = (res2[i] - res[i]) / hstep[j]
-        dz = np.linalg.solve(J, -res)
+        dz = solve_or_nan(J, -res)
         # damped Newton: halve the step until the scaled residual decreases
         xold = xf.copy()
         alpha = 1.0
@@ -197,10 +222,13 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
             if nnew < nrm or nrm < 1e-10:
                 break
             alpha *= 0.5
+        stalled = not nnew < nrm and nrm < NOISE_FLOOR
         res[:] = res2
         body[:] = body2
         nrm = nnew
         it += 1
+        if stalled:                    # full steps at the rounding floor no longer reduce it
+            break
     for i in range(6):
         rotor[i] = xf[_ROTOR_IDX[i]]
     return it, nrm, body, nev
@@ -211,6 +239,27 @@ def m3_rhs(x, u, P, n_az, rotor):
     """M3 state derivative (12,) with the quasi-static rotor warm-started from ``rotor`` (updated)."""
     it, nrm, body, nev = m3_rotor_state(x, u, P, n_az, rotor, 1e-12, 20)
     return body
+
+
+# States that enter the model only through the kinematics (heading and earth position: no force
+# or moment depends on them, the air density included): their Jacobian columns are nonzero only
+# in the position rates, and come from the kinematics alone.
+_KINEMATIC_ONLY = np.zeros(N4, dtype=np.bool_)
+_KINEMATIC_ONLY[8:12] = True
+
+
+@njit
+def _kinematic_column(x, j, fx):
+    """Column j (a kinematics-only state) of f_x by complex step of the kinematics."""
+    h = 1e-30
+    xc = np.empty(N3, dtype=np.complex128)
+    for i in range(N3):
+        xc[i] = x[i]
+    xc[j] = x[j] + 1j * h
+    out = np.zeros(N3, dtype=np.complex128)
+    kinematics(xc, out)
+    for i in range(fx.shape[0]):
+        fx[i, j] = out[i].imag / h if 6 <= i < N3 else 0.0
 
 
 @njit
@@ -234,6 +283,9 @@ def m4_jacobians(x, u, t, P):
     fx = np.empty((N4, n))
     fu = np.empty((N4, m))
     for j in range(n):
+        if _KINEMATIC_ONLY[j]:
+            _kinematic_column(x, j, fx)
+            continue
         xc[j] = x[j] + 1j * h
         d = m4_rhs(xc, uc, t, P)
         xc[j] = x[j]
@@ -250,16 +302,63 @@ def m4_jacobians(x, u, t, P):
 
 @njit
 def m3_jacobians(x, u, P, n_az, rotor):
+    """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4); see m3_jacobians_ws."""
+    return m3_jacobians_ws(x, u, P, n_az, rotor, np.zeros((6, 6)))
+
+
+@njit
+def _rotor_chord(x, u, P, n_az, rotor, Jr, tol, max_iter):
+    """Quasi-static rotor of M3 by the chord method with the rotor Jacobian Jr (6, 6) of a nearby
+    point (the last exact one), in place; Newton with fresh forward differences
+    (:func:`m3_rotor_state`) when Jr is not set (all zero) or a chord step fails to reduce the
+    residual. Returns the body derivatives (12,)."""
+    if Jr[0, 0] == 0.0:
+        it, nrm, body, nev = m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter)
+        return body
+    om = P[P_OMEGA]
+    xf = np.zeros(N4)
+    xf[0:N3] = x[0:N3]
+    res = np.empty(6)
+    body = np.empty(N3)
+    for i in range(6):
+        xf[_ROTOR_IDX[i]] = rotor[i]
+    rotor_residual(xf, u, P, n_az, 0.0, res, body)
+    nrm = _scaled_norm(res, om)
+    it = 0
+    while nrm > tol and it < max_iter:
+        dz = solve_or_nan(Jr, -res)
+        old = rotor.copy()
+        for j in range(6):
+            rotor[j] = old[j] + dz[j]
+            xf[_ROTOR_IDX[j]] = rotor[j]
+        body_old = body.copy()
+        rotor_residual(xf, u, P, n_az, 0.0, res, body)
+        nnew = _scaled_norm(res, om)
+        if not nnew < nrm:
+            for j in range(6):
+                rotor[j] = old[j]
+            if nrm < NOISE_FLOOR:      # at the rounding floor of the residual: converged
+                return body_old
+            it, nrm, body, nev = m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter)
+            return body
+        nrm = nnew
+        it += 1
+    return body
+
+
+@njit
+def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
     """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4).
 
     The quasi-static rotor r (inflow and multiblade flap) solves the passage-averaged rotor
     equations R(x, r, u) = 0; the body derivatives are the averages B(x, r, u). By the implicit
     function theorem f_x = B_x - B_r R_r^-1 R_x and f_u = B_u - B_r R_r^-1 R_u, with every
     partial derivative by complex step of the averaged M4 equations (exact). ``rotor`` is the
-    warm start, updated with the real solution.
+    warm start, updated with the real solution; ``Jr`` (6, 6) the rotor Jacobian for the chord
+    iteration (:func:`_rotor_chord`; all zero: none yet), overwritten with the exact R_r here.
     """
     h = 1e-30
-    f = m3_rhs(x, u, P, n_az, rotor)
+    f = _rotor_chord(x, u, P, n_az, rotor, Jr, 1e-12, 20)
     xf = np.zeros(N4, dtype=np.complex128)
     uc = np.empty(4, dtype=np.complex128)
     for i in range(N3):
@@ -284,6 +383,12 @@ def m3_jacobians(x, u, P, n_az, rotor):
         for i in range(N3):
             Br[i, j] = body[i].imag / h
     for j in range(N3 + 4):
+        if j < N3 and _KINEMATIC_ONLY[j]:
+            for i in range(6):
+                Rz[i, j] = 0.0
+            for i in range(N3):
+                Bz[i, j] = 0.0
+            continue
         if j < N3:
             xf[j] = x[j] + 1j * h
         else:
@@ -297,5 +402,84 @@ def m3_jacobians(x, u, P, n_az, rotor):
             Rz[i, j] = res[i].imag / h
         for i in range(N3):
             Bz[i, j] = body[i].imag / h
-    D = Bz - Br @ np.linalg.solve(Rr, Rz)
-    return f, np.ascontiguousarray(D[:, 0:N3]), np.ascontiguousarray(D[:, N3:N3 + 4])
+    D = Bz - Br @ solve_or_nan(Rr, Rz)
+    Jr[:, :] = Rr
+    fx = np.ascontiguousarray(D[:, 0:N3])
+    for j in range(N3):
+        if _KINEMATIC_ONLY[j]:
+            _kinematic_column(x, j, fx)
+    return f, fx, np.ascontiguousarray(D[:, N3:N3 + 4])
+
+
+@njit
+def m4_fu(x, u, t, P):
+    """M4 control Jacobian f_u (21, 4) alone, by complex step (4 model calls).
+
+    For the control law's Newton iteration, which needs f_u but not f_x.
+    """
+    h = 1e-30
+    m = u.shape[0]
+    xc = np.empty(x.shape[0], dtype=np.complex128)
+    uc = np.empty(m, dtype=np.complex128)
+    for i in range(x.shape[0]):
+        xc[i] = x[i]
+    for i in range(m):
+        uc[i] = u[i]
+    fu = np.empty((N4, m))
+    for j in range(m):
+        uc[j] = u[j] + 1j * h
+        d = m4_rhs(xc, uc, t, P)
+        uc[j] = u[j]
+        for i in range(N4):
+            fu[i, j] = d[i].imag / h
+    return fu
+
+
+@njit
+def m3_fu(x, u, P, n_az, rotor):
+    """M3 control Jacobian f_u (12, 4) alone; see m3_fu_ws."""
+    return m3_fu_ws(x, u, P, n_az, rotor, np.zeros((6, 6)))
+
+
+@njit
+def m3_fu_ws(x, u, P, n_az, rotor, Jr):
+    """M3 control Jacobian f_u (12, 4) alone: f_u = B_u - B_r R_r^-1 R_u (see m3_jacobians).
+
+    ``rotor`` is the warm start of the quasi-static rotor, updated with the solution at (x, u);
+    ``Jr`` the rotor Jacobian of the chord iteration, overwritten with the exact R_r.
+    """
+    h = 1e-30
+    _rotor_chord(x, u, P, n_az, rotor, Jr, 1e-12, 20)
+    xf = np.zeros(N4, dtype=np.complex128)
+    uc = np.empty(4, dtype=np.complex128)
+    for i in range(N3):
+        xf[i] = x[i]
+    for i in range(6):
+        xf[_ROTOR_IDX[i]] = rotor[i]
+    for i in range(4):
+        uc[i] = u[i]
+    res = np.empty(6, dtype=np.complex128)
+    body = np.empty(N3, dtype=np.complex128)
+    Rr = np.empty((6, 6))
+    Br = np.empty((N3, 6))
+    Ru = np.empty((6, 4))
+    Bu = np.empty((N3, 4))
+    for j in range(6):
+        idx = _ROTOR_IDX[j]
+        xf[idx] = rotor[j] + 1j * h
+        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
+        xf[idx] = rotor[j]
+        for i in range(6):
+            Rr[i, j] = res[i].imag / h
+        for i in range(N3):
+            Br[i, j] = body[i].imag / h
+    for j in range(4):
+        uc[j] = u[j] + 1j * h
+        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
+        uc[j] = u[j]
+        for i in range(6):
+            Ru[i, j] = res[i].imag / h
+        for i in range(N3):
+            Bu[i, j] = body[i].imag / h
+    Jr[:, :] = Rr
+    return Bu - Br @ solve_or_nan(Rr, Ru)

@@ -12,7 +12,7 @@ NAMES = (
     # main rotor
     "R", "Omega", "n_blades", "chord", "a0", "delta0", "delta2", "twist",
     "I_beta", "K_beta", "hinge_offset", "root_cutout",
-    "x_hub", "y_hub", "z_hub", "shaft_tilt",
+    "x_hub", "y_hub", "z_hub", "shaft_tilt", "rotor_time_factor",
     # tail rotor
     "R_tr", "Omega_tr", "solidity_tr", "a0_tr", "delta0_tr", "delta2_tr",
     "x_tr", "z_tr", "blockage_tr",
@@ -58,6 +58,7 @@ P_XHUB = INDEX["x_hub"]
 P_YHUB = INDEX["y_hub"]
 P_ZHUB = INDEX["z_hub"]
 P_SHAFT = INDEX["shaft_tilt"]
+P_KROTOR = INDEX["rotor_time_factor"]
 P_RTR = INDEX["R_tr"]
 P_OMTR = INDEX["Omega_tr"]
 P_STR = INDEX["solidity_tr"]
