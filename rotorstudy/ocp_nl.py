@@ -4,8 +4,9 @@ Same variables, cost, boundary conditions and node layout as the linear problem
 (:class:`rotorstudy.ocp.TrackingProblem`, whose docstring derives them): the unknowns are the
 perturbations from the moving trim, so a linear-model solution is a warm start as it stands.
 Only the dynamics differ: the full state ``X = X_trim + Xdot_trim t + x`` drives the nonlinear
-model, and the controls come from Newton's method on ``dH/du = f_u^T lambda_x + lambda_CO R du``
-with the paper's Hessian ``lambda_CO R`` (the kernels in :mod:`rotorstudy.kernels.shooting_nl`).
+model, and the controls solve ``dH/du = f_u^T lambda_x + lambda_CO R du = 0`` at every stage
+(quasi-Newton from the paper's Hessian ``lambda_CO R``; the kernels in
+:mod:`rotorstudy.kernels.shooting_nl`, which also give the Gauss-Newton segment blocks).
 
 The linear model (A, B) the problem is built with serves only the starts: the states M1 lacks
 (inflow and flap, for a warm start of M4 from M1) are set to their quasi-static values from the
@@ -24,7 +25,7 @@ NONLINEAR_MODELS = ("M3", "M4")
 class _Kernels:
     """The segment kernels the shooting solver calls, for the nonlinear models."""
 
-    exact_jacobian = False
+    variational = "gauss_newton"
 
     @staticmethod
     def segment_ends(Z, P, tgt, ends):
@@ -40,8 +41,7 @@ class _Kernels:
 
     @staticmethod
     def segment_variational(Z, P, tgt, ends, G):
-        raise NotImplementedError("exact segment Jacobians of the nonlinear models are not "
-                                  "implemented yet; use jacobian='fd'")
+        kn.segment_gauss_newton(Z, P, tgt, ends, G)
 
 
 class NonlinearTrackingProblem(TrackingProblem):
@@ -60,13 +60,16 @@ class NonlinearTrackingProblem(TrackingProblem):
         Trim inflow and multiblade flap (lambda_0, lambda_1c, lambda_1s, beta_0, beta_1c,
         beta_1s): M3's quasi-static rotor is solved from it at every stage.
     n_azimuth : int
-        Azimuth samples per blade passage of M3's averages.
+        Azimuth samples per blade passage of M3's averages. Default 4: for this rotor (4 blades,
+        multiblade flap) the passage averages with 4 samples equal those with 8 or 16 to machine
+        precision (measured: trim controls within 2e-15 deg, f, f_x, f_u within 1e-14 relative,
+        hover and 60 kt), while 2 samples differ by 1e-10 and 1 by 1e-2; half the cost of 8.
     """
 
     kernels = _Kernels()
 
     def __init__(self, aircraft, model, A, B, x_trim, u_trim, state_names, maneuver, q=None,
-                 r=None, terminal=None, rotor_trim=None, n_azimuth=8):
+                 r=None, terminal=None, rotor_trim=None, n_azimuth=4):
         if model not in NONLINEAR_MODELS:
             raise ValueError(f"model: got {model!r}; allowed: {', '.join(NONLINEAR_MODELS)}")
         super().__init__(A, B, x_trim, u_trim, state_names, maneuver, q=q, r=r,

@@ -14,9 +14,12 @@ The BNDSCO procedure of the paper (§III) with a modern Newton method:
   condensed ``G_{NS-1}...G_0`` is hopelessly ill-conditioned for an unstable system).
 - Blocks ``G_j = ∂z(t_{j+1})/∂Z_j`` either exactly (``jacobian="exact"``: the variational
   equations integrated with the same RK4 stages, so G is the exact derivative of the discrete
-  segment map) or by forward differences of the segment integration (``jacobian="fd"``, the
-  paper's way: N extra integrations of every segment). All segments are computed by one numba
-  call per Jacobian, in parallel over segments.
+  segment map), or by the same variational equations without the costate-weighted second
+  derivatives of the model (``jacobian="gauss_newton"``, the nonlinear models: Newton's method
+  becomes the Gauss–Newton method of SQP, linearly convergent to the exact solution, since the
+  residual stays exact), or by forward differences of the segment integration
+  (``jacobian="fd"``, the paper's way: N extra integrations of every segment). All segments
+  are computed by one numba call per Jacobian, in parallel over segments.
 - Block reuse: ``reuse=k`` keeps the blocks (and the LU factors) of the last full rebuild for up to
   k further iterations (simplified Newton); with ``broyden=True`` the kept blocks are instead
   updated per segment by Broyden's rank-one formula ``G_j += (y_j - G_j s_j) s_j^T / s_j^T s_j``
@@ -83,7 +86,11 @@ STATUS = {
     4: "integration blew up",
 }
 CONVERGED, TOO_MANY_ITERATIONS, DIVERGED, SINGULAR, BLEW_UP = range(5)
-JACOBIANS = ("exact", "fd")
+JACOBIANS = ("exact", "gauss_newton", "fd")
+#: fd_fallback: fresh Gauss-Newton blocks count as stalled when the damping factor falls below
+#: GN_STALL_DAMPING while the residual is below GN_STALL_RESIDUAL times the initial one
+GN_STALL_DAMPING = 1e-2
+GN_STALL_RESIDUAL = 1e-3
 
 #: relative floor of the component scales, within their group (states, cost, costates)
 REL_SCALE_FLOOR = 1e-3
@@ -140,11 +147,12 @@ class LinearKernels:
     """The segment kernels of the linear models (M1, M2), as the solver calls them.
 
     A problem may bring its own set as a ``kernels`` attribute with the same four functions and
-    ``exact_jacobian`` (whether ``segment_variational`` exists); the solver uses
-    ``problem.kernels`` when present, this set otherwise.
+    ``variational``: which block mode ``segment_variational`` computes (``"exact"``,
+    ``"gauss_newton"``; None if it does not exist); the solver uses ``problem.kernels`` when
+    present, this set otherwise.
     """
 
-    exact_jacobian = True
+    variational = "exact"
     segment_ends = staticmethod(segment_ends)
     segment_variational = staticmethod(segment_variational)
     segment_fd = staticmethod(segment_fd)
@@ -251,8 +259,9 @@ class MultipleShooting:
         Number of shooting segments NS (nodes: NS + 1).
     ni : int
         RK4 steps per segment NI.
-    jacobian : {'exact', 'fd'}, optional
-        Segment blocks from the variational equations (default) or by forward differences.
+    jacobian : {'exact', 'gauss_newton', 'fd'}, optional
+        Segment blocks from the variational equations (default ``exact``; ``gauss_newton`` for
+        the nonlinear models) or by forward differences.
     tol : float, optional
         Convergence tolerance on the scaled maximum norm of the Newton correction [-].
     max_iterations : int, optional
@@ -271,11 +280,19 @@ class MultipleShooting:
     permc_spec : str, optional
         SuperLU column ordering (default ``"NATURAL"``: with the almost-block-diagonal row order
         this keeps all fill inside the band).
+    fd_fallback : bool, optional
+        With ``jacobian="gauss_newton"``: when the damping factor on fresh Gauss-Newton blocks
+        falls below ``GN_STALL_DAMPING`` with the residual below ``GN_STALL_RESIDUAL`` times the
+        initial one, or below ``damping_min`` anywhere (their direction no longer descends,
+        typically where the costate-weighted second derivatives matter), continue with
+        forward-difference blocks (Newton proper) from the current iterate. The
+        result's ``jacobian`` then reads ``"gauss_newton+fd"`` and ``extras["switched_to_fd_at"]``
+        gives the iteration.
     """
 
     def __init__(self, problem, ns, ni, jacobian="exact", tol=1e-8, max_iterations=30, reuse=0,
                  broyden=False, damping_initial=1.0, damping_min=1e-4, threads=None,
-                 permc_spec="NATURAL"):
+                 permc_spec="NATURAL", fd_fallback=False):
         if int(ns) < 1 or int(ni) < 1:
             raise ValueError(f"ns and ni must be >= 1, got {ns}, {ni}")
         if jacobian not in JACOBIANS:
@@ -286,12 +303,16 @@ class MultipleShooting:
             raise ValueError("need tol > 0, max_iterations >= 1, reuse >= 0")
         if broyden and reuse < 1:
             raise ValueError("broyden updates need reuse >= 1")
+        self.fd_fallback = bool(fd_fallback)
+        self.switched_at = None
         self.problem = problem
         self.kernels = getattr(problem, "kernels", LinearKernels)
-        if jacobian == "exact" and not self.kernels.exact_jacobian:
-            raise ValueError("this problem has no exact segment Jacobians; use jacobian='fd'")
+        offered = tuple(m for m in (self.kernels.variational, "fd") if m)
+        if jacobian not in offered:
+            raise ValueError(f"jacobian: got {jacobian!r}; this problem offers "
+                             f"{', '.join(offered)}")
         self.ns, self.ni = int(ns), int(ni)
-        self.jacobian = jacobian
+        self.jacobian = self._jacobian0 = jacobian
         self.tol = float(tol)
         self.max_iterations = int(max_iterations)
         self.reuse = int(reuse)
@@ -438,7 +459,7 @@ class MultipleShooting:
         Z : numpy.ndarray, shape (NS + 1, N)
         ends : numpy.ndarray, optional
             End states at Z (needed by ``fd``; computed if not given).
-        method : {'exact', 'fd'}, optional
+        method : {'exact', 'gauss_newton', 'fd'}, optional
             Default: the solver's ``jacobian``.
 
         Returns
@@ -452,7 +473,7 @@ class MultipleShooting:
         method = method or self.jacobian
         G = np.empty((self.ns, self.N, self.N))
         calls = self.calls_per_integration
-        if method == "exact":
+        if method != "fd":
             ends = np.empty((self.ns, self.N))
             self.kernels.segment_variational(Z, self.P, self.tgt, ends, G)
             return G, ends, calls, calls
@@ -495,7 +516,7 @@ class MultipleShooting:
         tgt = np.ascontiguousarray(self.tgt[:3])
         P = self.problem.kernel_params(self.h, 1)
         k.segment_ends(Z, P, tgt, ends)
-        if k.exact_jacobian:
+        if k.variational:
             k.segment_variational(Z, P, tgt, ends, G)
         k.segment_fd(Z, P, tgt, np.full((2, self.N), 1e-6), ends, G)
         k.segment_trajectories(Z, P, tgt, np.empty((1, self.N)), np.empty((1, 4)))
@@ -534,6 +555,7 @@ class MultipleShooting:
         ShootingResult
         """
         self.warm_up()
+        self.jacobian, self.switched_at = self._jacobian0, None
         p = self.problem
         Z = p.impulsive_guess(self.ns) if Z0 is None else np.array(Z0, dtype=float, copy=True)
         if Z.shape != (self.ns + 1, self.N):
@@ -623,8 +645,15 @@ class MultipleShooting:
             # damping loop (restricted natural monotonicity test)
             accepted = None
             blown = False
+            on_gn = self.fd_fallback and self.jacobian == "gauss_newton"
+            # Gauss-Newton counts as stalled below GN_STALL_DAMPING once the residual is small
+            # (near the solution, where a short step means its direction is off), else only
+            # where the solve would be declared diverged
+            near = hist_res[0] > 0 and np.max(np.abs(F)) < GN_STALL_RESIDUAL * hist_res[0]
+            floor = max(self.damping_min, GN_STALL_DAMPING) if on_gn and near \
+                else self.damping_min
             while True:
-                if alpha < self.damping_min:
+                if alpha < floor:
                     break
                 Zt = Z + alpha * dZ
                 Ft, ends_t = self.residual(Zt)
@@ -651,8 +680,19 @@ class MultipleShooting:
                 accepted = (Zt, Ft, ends_t, dZbar, norm_bar)
                 break
             if accepted is None:
-                if not rebuilt and alpha >= self.damping_min:
+                if not rebuilt and alpha >= floor:
                     force_rebuild = True        # retry this iteration with fresh blocks
+                    k -= 1
+                    continue
+                if on_gn and not blown:
+                    # Gauss-Newton directions no longer descend: Newton with FD blocks from here
+                    log.info("it %3d  Gauss-Newton blocks stalled (damping %.1e): switching to "
+                             "finite-difference blocks", k, alpha)
+                    self.jacobian = "fd"
+                    self.switched_at = k
+                    force_rebuild = True
+                    alpha = 1.0
+                    prev = None
                     k -= 1
                     continue
                 status, failed_at = (BLEW_UP if blown else DIVERGED), k
@@ -730,7 +770,9 @@ class MultipleShooting:
             nfev=int(nfev), njev=int(njev), calls_per_iteration=float(cpi),
             call_ratio=float(cpi / self.calls_per_integration),
             max_jump=max_jump, max_boundary=max_bc, ns=self.ns, ni=self.ni,
-            jacobian=self.jacobian, failed_iteration=failed_at)
+            jacobian=("gauss_newton+fd" if self.switched_at is not None else self.jacobian),
+            failed_iteration=failed_at,
+            extras={} if self.switched_at is None else {"switched_to_fd_at": self.switched_at})
 
 
 def _rms(v, scale):

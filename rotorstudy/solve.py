@@ -64,6 +64,10 @@ def solver_options(config):
         "tol": float(sc.get("tolerance", 1e-8)),
         "max_iterations": int(sc.get("max_iterations", 30)),
         "jacobian": sc.get("jacobian", "exact"),
+        "nonlinear_jacobian": sc.get("nonlinear_jacobian", "gauss_newton"),
+        "nonlinear_reuse": int(sc.get("nonlinear_reuse", sc.get("reuse", 0))),
+        "nonlinear_broyden": bool(sc.get("nonlinear_broyden", sc.get("broyden", False))),
+        "nonlinear_fd_fallback": bool(sc.get("nonlinear_fd_fallback", True)),
         "reuse": int(sc.get("reuse", 0)),
         "broyden": bool(sc.get("broyden", False)),
         "damping_initial": float(damping.get("initial", 1.0)),
@@ -136,7 +140,7 @@ def _var(dims, data, units, long_name, **extra):
 
 
 def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", threads=None,
-        trim_ds=None):
+        trim_ds=None, continuation=None, start_scale=1.0):
     """Solve one manoeuvre with one linear model on one grid (the solve stage, DESIGN §8).
 
     Parameters
@@ -160,6 +164,15 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
     trim_ds : xarray.Dataset, optional
         The trim file of the start flight; if given, its convergence flag is recorded and its
         harmonic-balance trim state is compared with the linear model's ``x_trim``.
+    continuation : sequence of float, optional
+        Continuation in the manoeuvre's amplitude: increasing fractions ending in 1 (e.g.
+        ``[0.25, 0.5, 1.0]``). The first fraction is solved from the start scaled to it, each
+        further one from the last solution scaled to it: states, costates and the cost's
+        costate-free parts scale linearly (the cost quadratically), exact for a linear model.
+        Stops at the first fraction that does not converge, and reports that step.
+    start_scale : float, optional
+        Scale of a warm start's perturbations (continuation predictor): states and costates
+        times ``start_scale``, the cost times its square, lambda_CO kept.
 
     Returns
     -------
@@ -172,15 +185,25 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
     ValueError
         For an unknown manoeuvre, model or start method.
     """
+    steps = [1.0] if continuation is None else [float(f) for f in continuation]
+    if not steps or steps[-1] != 1.0 or any(b <= a for a, b in zip(steps, steps[1:])) or \
+            steps[0] <= 0.0:
+        raise ValueError(f"continuation: got {continuation!r}; allowed: increasing fractions "
+                         "in (0, 1] ending in 1")
+    if len(steps) > 1:
+        return _run_continuation(config, maneuver_name, model, ns, ni, linear_ds, start,
+                                 threads, trim_ds, steps)
     options = solver_options(config)
+    nonlinear = {k: options.pop("nonlinear_" + k)
+                 for k in ("jacobian", "reuse", "broyden", "fd_fallback")}
     if model in LINEAR_MODELS:
         A, B, x_trim, u_trim, names = load_linear_model(linear_ds, model)
         prob = problem_from_config(config, maneuver_name, A, B, x_trim, u_trim, names)
     elif model in NONLINEAR_BASE:
         prob = nonlinear_problem(config, maneuver_name, model, linear_ds)
-        # assumption: the nonlinear models' segment blocks come from finite differences of the
-        # segment integration (exact blocks need second derivatives: not implemented yet)
-        options["jacobian"] = "fd"
+        # the nonlinear models' blocks: Gauss-Newton variational equations (default) or forward
+        # differences; exact blocks would need the model's second derivatives (not offered)
+        options.update(nonlinear)
     else:
         raise ValueError(f"model: got {model!r}; allowed: M1, M2, M3, M4")
     names = prob.state_names
@@ -199,6 +222,11 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
         start_label = f"warm:{Path(path).name}"
     elif start != "impulsive":
         raise ValueError(f"start must be 'impulsive', 'warm:<file>' or a dataset; got {start!r}")
+    if Z0 is not None and start_scale != 1.0:
+        n = prob.n
+        Z0[:, :n] *= start_scale
+        Z0[:, n] *= start_scale ** 2
+        Z0[:, n + 1:2 * n + 1] *= start_scale
     log.info("solve %s with %s at NS%d-NI%d (%s start, %s blocks, reduced %s)", maneuver_name,
              model, ns, ni, start_label, solver.jacobian, prob.reduced_mode)
     res = solver.solve(Z0)
@@ -213,6 +241,52 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
             if ds.attrs["trim_mismatch"] > 1e-6:
                 log.warning("the linear model's x_trim differs from the trim file by %.2e",
                             ds.attrs["trim_mismatch"])
+    return ds
+
+
+def _scaled_config(config, maneuver_name, fraction):
+    import copy
+
+    cfg = copy.deepcopy(dict(config))
+    entry = cfg["maneuvers"][maneuver_name]
+    from rotorstudy.maneuvers import PAPER_DEFAULTS
+
+    base = entry.get("amplitude", PAPER_DEFAULTS.get(entry.get("type"), {}).get("amplitude", 1.0))
+    entry["amplitude"] = float(base) * fraction
+    return cfg
+
+
+def _run_continuation(config, maneuver_name, model, ns, ni, linear_ds, start, threads, trim_ds,
+                      steps):
+    """:func:`run` through the amplitude fractions ``steps`` (see its ``continuation``)."""
+    from rotorstudy import io
+
+    if isinstance(start, str) and start.startswith("warm:"):
+        src = io.read_dataset(start[len("warm:"):], expect_vars=("x", "costate", "u"))
+        label = start
+    elif isinstance(start, xr.Dataset):
+        src, label = start, "warm:dataset"
+    else:
+        src, label = None, "impulsive"
+    prev_fraction, done, ds = 1.0, [], None
+    for fraction in steps:
+        cfg = _scaled_config(config, maneuver_name, fraction)
+        begin = "impulsive" if src is None else src
+        log.info("continuation: amplitude fraction %g", fraction)
+        ds = run(cfg, maneuver_name, model, ns, ni, linear_ds, start=begin, threads=threads,
+                 trim_ds=trim_ds, start_scale=fraction / prev_fraction)
+        done.append((fraction, int(ds.attrs["iterations"]), int(ds.attrs["converged"])))
+        if not ds.attrs["converged"]:
+            break
+        src, prev_fraction = ds, fraction
+    ds.attrs["start"] = label
+    ds.attrs["continuation"] = " ".join(f"{f:g}" for f, _, _ in done)
+    ds.attrs["continuation_iterations"] = " ".join(str(i) for _, i, _ in done)
+    ds.attrs["iterations_total"] = int(sum(i for _, i, _ in done))
+    if done[-1][0] != 1.0 or not done[-1][2]:
+        ds.attrs["converged"] = 0
+        ds.attrs["message"] = (f"continuation stopped at amplitude fraction {done[-1][0]:g}: "
+                               + str(ds.attrs["message"]))
     return ds
 
 
@@ -342,6 +416,7 @@ def _dataset(prob, solver, res, model, maneuver_name, start_label):
         max_hamiltonian_gradient=float(np.nanmax(np.abs(hu))) if np.isfinite(hu).any()
         else float("nan"),
         failed_iteration=-1 if res.failed_iteration is None else int(res.failed_iteration),
+        switched_to_fd_at=int(res.extras.get("switched_to_fd_at", -1)),
         terminal=" ".join(prob.terminal),
         t_final=float(prob.t_final), step_size=float(solver.h),
         control_limits=int(prob.clip),

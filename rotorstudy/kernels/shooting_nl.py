@@ -10,8 +10,8 @@ conditions, warm starts and reports are shared with the linear models. The model
 full state ``X = X_trim + Xdot_trim t + x`` (Xdot_trim: the trim's kinematic rates, non-zero
 for the earth positions). With ``U = U_trim + dU``::
 
-    dU:        Newton on dH/du = f_u(X, U, t)^T lambda_x + lambda_CO R dU = 0 with the Hessian
-               approximated by lambda_CO R (the paper's choice), from dU = 0, to |step| < 1e-12
+    dU:        solves dH/du = f_u(X, U, t)^T lambda_x + lambda_CO R dU = 0 (quasi-Newton,
+               Hessian estimate from the paper's lambda_CO R, Broyden-updated; _control_law)
     e          = d(x) - delta(t)        d: perturbation of the reduced vector (psi_dot exact)
     x'         = f(X, U, t) - Xdot_trim
     x_CO'      = 1/2 e^T Q e + 1/2 dU^T R dU
@@ -22,19 +22,33 @@ f_x and f_u are exact (complex step, :func:`rotorstudy.kernels.models.m4_jacobia
 implicit function theorem on its quasi-static rotor). ``tgt`` is the target change delta at
 every half RK4 step (shape (2 NS NI + 1, 12)), as for the linear kernels.
 
-M3's quasi-static rotor is solved at every stage from the trim rotor state (stored in ``P``):
-stateless, so finite-difference columns and repeated calls are deterministic.
+The control law's iteration (dU and its Hessian estimate) and M3's quasi-static rotor iteration
+(rotor state and its chord Jacobian) start at every stage from the previous stage's solution (at
+a segment's start: dU = 0, lambda_CO R, and the trim rotor state stored in ``P``), so a segment's
+integration depends on its start node only: finite-difference columns and repeated calls are
+deterministic.
+
+Segment Jacobians: forward differences of the segment integration (``segment_fd``, the paper's
+way), or the Gauss-Newton variational equations (``segment_gauss_newton``): RK4's variational
+equations with the Jacobian of the augmented right-hand side *without* the costate-weighted
+second derivatives of the model, (lambda^T f)_xx and (lambda^T f)_xu, and with f_u held fixed
+in the control law (dU = -(lambda_CO R)^-1 f_u^T lambda_x differentiated as if f_u were
+constant). This is the Gauss-Newton Hessian of SQP: the Newton matrix is approximate, the
+residual exact, so the iteration converges linearly (measured: residual down 5-7x per
+iteration) to the exact solution. Where the dropped terms vanish (lambda = 0 along the segment)
+the blocks equal the exact derivative of the discrete segment map (tested). Exact blocks would
+need the second derivatives of the model.
 
 One flat problem array ``P`` (named offsets below) carries everything, the aircraft parameter
 array included, so the segment kernels have the signatures of the linear ones. Everything runs
 per segment in parallel (``prange``); each segment writes only its own rows, so results are
-bit-identical from run to run. Only forward-difference segment Jacobians are offered here.
+bit-identical from run to run.
 """
 import numpy as np
 from numba import prange
 
 from .jit import jit, njit
-from .models import m3_jacobians, m4_jacobians
+from .models import m3_fu_ws, m3_jacobians_ws, m4_fu, m4_jacobians, solve_or_nan
 
 P_N = 0          # number of model states n (12 or 21)
 P_MODEL = 1      # 3 or 4
@@ -76,44 +90,192 @@ def _aircraft(P):
 def _model_jac(X, U, t, Pac, model, n_az, rotor):
     if model == 4:
         return m4_jacobians(X, U, t, Pac)
-    return m3_jacobians(X, U, Pac, n_az, rotor)
+    return m3_jacobians_ws(X, U, Pac, n_az, rotor[:6], _rotor_jacobian(rotor))
+
+
+@njit
+def _model_fu(X, U, t, Pac, model, n_az, rotor):
+    if model == 4:
+        return m4_fu(X, U, t, Pac)
+    return m3_fu_ws(X, U, Pac, n_az, rotor[:6], _rotor_jacobian(rotor))
+
+
+#: warm-start workspace of a segment: M3's rotor state (6) and rotor Jacobian (36, row-major),
+#: up to ROTOR_WS; then the control law's Hessian estimate (16, row-major), up to WS_LEN
+ROTOR_WS = 42
+WS_LEN = ROTOR_WS + N_CONTROLS * N_CONTROLS
+
+
+@njit
+def _rotor_jacobian(rotor):
+    return rotor[6:ROTOR_WS].reshape((6, 6))
+
+
+@njit
+def _fresh(P, du, rotor):
+    """Warm starts at the start of a segment: dU = 0 and M3's rotor at its trim state."""
+    orot = int(P[P_OFF_ROT])
+    for c in range(N_CONTROLS):
+        du[c] = 0.0
+    for i in range(6):
+        rotor[i] = P[orot + i]
+    for i in range(6, WS_LEN):
+        rotor[i] = 0.0          # no rotor Jacobian nor Hessian estimate yet
 
 
 @njit
 def rhs(z, t, tg, P, out, du):
-    """Augmented right-hand side at (z, t) with target change tg (12); dU written to du (4)."""
+    """Augmented right-hand side at (z, t) with target change tg (12); dU written to du (4).
+
+    Standalone: the control law starts from dU = 0 and M3's rotor from its trim state."""
+    rotor = np.empty(WS_LEN)
+    _fresh(P, du, rotor)
+    _stage(z, t, tg, P, out, du, rotor, np.empty((1, 1)), False)
+
+
+@njit
+def _hu(fu, z, n, lco, R, du, out):
+    """dH/du = f_u^T lambda_x + lco R du (4) into out; returns max |out|."""
+    big = 0.0
+    for c in range(N_CONTROLS):
+        v = lco * R[c] * du[c]
+        for i in range(n):
+            v += fu[i, c] * z[n + 1 + i]
+        out[c] = v
+        big = max(big, abs(v))
+    return big
+
+
+@njit
+def _control_law(X, t, z, n, model, R, Ut, Pac, n_az, lco, du, ws, U):
+    """Solve dH/du = f_u(X, U)^T lambda_x + lco R du = 0 for du (in place, warm-started), and
+    return the model's f, f_x, f_u at the solution.
+
+    Quasi-Newton in 4 unknowns: the Hessian estimate B starts as the paper's lco R (first stage
+    of a segment) or as the previous stage's B, and is Broyden-updated after every step; each
+    step needs f_u alone. Once a step is below 1e-7 max(|du|, 1e-5 rad) the full Jacobians are
+    evaluated, and their f_u checks the step: done when the check step is below 1e-11 of that
+    size, else that step is taken and the check repeated. A singular or non-finite B falls back
+    to lco R.
+    """
+    B = ws[ROTOR_WS:WS_LEN].reshape((N_CONTROLS, N_CONTROLS))
+    if B[0, 0] == 0.0:
+        for a in range(N_CONTROLS):
+            for b in range(N_CONTROLS):
+                B[a, b] = lco * R[a] if a == b else 0.0
+    rotor = ws[:ROTOR_WS]
+    hu = np.empty(N_CONTROLS)
+    hu_old = np.empty(N_CONTROLS)
+    step = np.zeros(N_CONTROLS)
+    have_old = False
+    for it in range(30):
+        for c in range(N_CONTROLS):
+            U[c] = Ut[c] + du[c]
+        fu = _model_fu(X, U, t, Pac, model, n_az, rotor)
+        _hu(fu, z, n, lco, R, du, hu)
+        if have_old:
+            _broyden(B, step, hu, hu_old, lco, R)
+        big = _quasi_newton_step(B, hu, step, lco, R)
+        for c in range(N_CONTROLS):
+            du[c] += step[c]
+            hu_old[c] = hu[c]
+        have_old = True
+        if big < 1e-7 * _size(du) or not np.isfinite(big):
+            break
+    done = False
+    for it in range(10):
+        for c in range(N_CONTROLS):
+            U[c] = Ut[c] + du[c]
+        f, fx, fu = _model_jac(X, U, t, Pac, model, n_az, rotor)
+        _hu(fu, z, n, lco, R, du, hu)
+        _broyden(B, step, hu, hu_old, lco, R)
+        big = _quasi_newton_step(B, hu, step, lco, R)
+        if big < 1e-11 * _size(du):
+            done = True
+            break
+        if not np.isfinite(big):
+            break
+        for c in range(N_CONTROLS):
+            du[c] += step[c]
+            hu_old[c] = hu[c]
+    if not done:
+        # no stationary point of H in u near here (or it is not reached): the state derivative
+        # becomes NaN, so the solve ends with "integration blew up" instead of going on with an
+        # unconverged control law
+        for i in range(f.shape[0]):
+            f[i] = np.nan
+    return f, fx, fu
+
+
+@njit
+def _size(du):
+    """max |du| floored at 1e-5 rad (0.0006 deg): the control law's tolerances are relative to it,
+    so that the tiny du of a finite-difference column in lambda is still resolved."""
+    m = 1e-5
+    for c in range(N_CONTROLS):
+        m = max(m, abs(du[c]))
+    return m
+
+
+@njit
+def _broyden(B, s, hu, hu_old, lco, R):
+    """Broyden's update of the Hessian estimate B with the step s and the change of dH/du."""
+    ss = 0.0
+    for c in range(N_CONTROLS):
+        ss += s[c] * s[c]
+    if not ss > 0.0:
+        return
+    for a in range(N_CONTROLS):
+        r = hu[a] - hu_old[a]
+        for b in range(N_CONTROLS):
+            r -= B[a, b] * s[b]
+        for b in range(N_CONTROLS):
+            B[a, b] += r * s[b] / ss
+
+
+@njit
+def _quasi_newton_step(B, hu, step, lco, R):
+    """step = -B^-1 hu (B reset to lco R if singular or the step not finite); returns max|step|."""
+    if not np.isfinite(hu).all():
+        for c in range(N_CONTROLS):
+            step[c] = np.nan
+        return np.nan
+    sol = solve_or_nan(B, -hu)
+    if not np.isfinite(sol).all():
+        for a in range(N_CONTROLS):
+            for b in range(N_CONTROLS):
+                B[a, b] = lco * R[a] if a == b else 0.0
+        sol = -hu / (lco * R)
+    big = 0.0
+    for c in range(N_CONTROLS):
+        step[c] = sol[c]
+        big = max(big, abs(sol[c]))
+    return big
+
+
+@njit
+def _stage(z, t, tg, P, out, du, rotor, Jg, want_jacobian):
+    """Augmented right-hand side (out, N) and dU (du, 4) at (z, t); with ``want_jacobian`` also
+    its Gauss-Newton Jacobian Jg (N, N) = d out / d z without the lambda-weighted second
+    derivatives of the model (module docstring).
+
+    ``du`` and ``rotor`` (M3's quasi-static rotor state and rotor Jacobian, ROTOR_WS) enter as the
+    warm starts of the control law and of M3's rotor iteration (the previous stage's values) and
+    leave with the solution.
+    """
     n, model, Q, R, Ut, Xt, Xdt = _unpack(P)
     Pac = _aircraft(P)
     n_az = int(P[P_NAZ])
-    orot = int(P[P_OFF_ROT])
-    rotor = P[orot:orot + 6].copy()
     lco = z[2 * n + 1]
     X = np.empty(n)
     for i in range(n):
         X[i] = Xt[i] + Xdt[i] * t + z[i]
     U = np.empty(N_CONTROLS)
-    for c in range(N_CONTROLS):
-        du[c] = 0.0
-    f = np.empty(n)
-    fx = np.empty((n, n))
-    fu = np.empty((n, N_CONTROLS))
-    for it in range(10):
-        for c in range(N_CONTROLS):
-            U[c] = Ut[c] + du[c]
-        f, fx, fu = _model_jac(X, U, t, Pac, model, n_az, rotor)
-        big = 0.0
-        for c in range(N_CONTROLS):
-            hu = lco * R[c] * du[c]
-            for i in range(n):
-                hu += fu[i, c] * z[n + 1 + i]
-            step = -hu / (lco * R[c])
-            du[c] += step
-            big = max(big, abs(step))
-        if big < 1e-12 or not np.isfinite(big):
-            break
+    f, fx, fu = _control_law(X, t, z, n, model, R, Ut, Pac, n_az, lco, du, rotor, U)
     # reduced vector and its derivative (psi_dot = (q sin phi + r cos phi) / cos theta)
     q, r, phi, th = X[I_Q], X[I_R], X[I_PHI], X[I_TH]
     sf, cf, ct = np.sin(phi), np.cos(phi), np.cos(th)
+    tt = np.tan(th)
     psid = (q * sf + r * cf) / ct
     e = np.empty(N_REDUCED)
     for k in range(N_REDUCED):
@@ -130,42 +292,107 @@ def rhs(z, t, tg, P, out, du):
             s += fx[m, i] * z[n + 1 + m]
         out[n + 1 + i] = -s
     out[n] = 0.5 * fc
+    # D^T Q e: row k of D is the unit vector e_k (k != 5) or the gradient of psi_dot (k = 5)
+    g5 = np.zeros(n)
+    g5[I_Q] = sf / ct
+    g5[I_R] = cf / ct
+    g5[I_PHI] = (q * cf - r * sf) / ct
+    g5[I_TH] = psid * tt
     for k in range(N_REDUCED):
         if k != 5:
             out[n + 1 + k] -= lco * Q[k] * e[k]
     w5 = lco * Q[5] * e[5]
-    out[n + 1 + I_Q] -= w5 * sf / ct
-    out[n + 1 + I_R] -= w5 * cf / ct
-    out[n + 1 + I_PHI] -= w5 * (q * cf - r * sf) / ct
-    out[n + 1 + I_TH] -= w5 * psid * np.tan(th)
+    for i in (I_Q, I_R, I_PHI, I_TH):
+        out[n + 1 + i] -= w5 * g5[i]
     out[2 * n + 1] = 0.0
+    if not want_jacobian:
+        return
+    N = 2 * n + 2
+    for a in range(N):
+        for b in range(N):
+            Jg[a, b] = 0.0
+    # du = -R^-1 f_u^T lambda / lco with f_u held fixed (Gauss-Newton):
+    #   d du_c / d lambda_k = -f_u[k, c] / (lco R_c),   d du_c / d lco = -du_c / lco
+    for i in range(n):
+        for m in range(n):
+            Jg[i, m] = fx[i, m]                              # dx'/dx
+            Jg[n + 1 + m, n + 1 + i] = -fx[i, m]             # dlambda'/dlambda = -f_x^T
+        for k in range(n):
+            s = 0.0
+            for c in range(N_CONTROLS):
+                s += fu[i, c] * fu[k, c] / R[c]
+            Jg[i, n + 1 + k] = -s / lco                      # dx'/dlambda
+        s = 0.0
+        for c in range(N_CONTROLS):
+            s += fu[i, c] * du[c]
+        Jg[i, 2 * n + 1] = -s / lco                          # dx'/dlco
+    # cost row: d(1/2 e^T Q e)/dx = (D^T Q e)^T, d(1/2 du^T R du) through du
+    for k in range(N_REDUCED):
+        if k != 5:
+            Jg[n, k] += Q[k] * e[k]
+    for i in (I_Q, I_R, I_PHI, I_TH):
+        Jg[n, i] += Q[5] * e[5] * g5[i]
+    s = 0.0
+    for c in range(N_CONTROLS):
+        s += R[c] * du[c] * du[c]
+        for k in range(n):
+            Jg[n, n + 1 + k] -= du[c] * fu[k, c] / lco
+    Jg[n, 2 * n + 1] = -s / lco
+    # costate rows: -lco (D^T Q D + Q_5 e_5 Hess psi_dot) and -D^T Q e for lco
+    for k in range(N_REDUCED):
+        if k != 5:
+            Jg[n + 1 + k, k] -= lco * Q[k]
+            Jg[n + 1 + k, 2 * n + 1] -= Q[k] * e[k]
+    idx = (I_Q, I_R, I_PHI, I_TH)
+    for a in idx:
+        Jg[n + 1 + a, 2 * n + 1] -= Q[5] * e[5] * g5[a]
+        for b in idx:
+            Jg[n + 1 + a, b] -= lco * Q[5] * g5[a] * g5[b]
+    # Hessian of psi_dot over (q, r, phi, theta)
+    hqp, hqt = cf / ct, sf / ct * tt
+    hrp, hrt = -sf / ct, cf / ct * tt
+    hpp, hpt = -psid, (q * cf - r * sf) / ct * tt
+    htt = psid * (tt * tt + 1.0 / (ct * ct))
+    H = np.zeros((4, 4))
+    H[0, 2] = H[2, 0] = hqp
+    H[0, 3] = H[3, 0] = hqt
+    H[1, 2] = H[2, 1] = hrp
+    H[1, 3] = H[3, 1] = hrt
+    H[2, 2] = hpp
+    H[2, 3] = H[3, 2] = hpt
+    H[3, 3] = htt
+    for a in range(4):
+        for b in range(4):
+            Jg[n + 1 + idx[a], idx[b]] -= w5 * H[a, b]
 
 
 @njit
-def _integrate(z, first_step, ni, h, tgt, P, work, du, dus, record):
+def _integrate(z, first_step, ni, h, tgt, P, work, du, rotor, dus, record):
     """RK4 over ni steps from global step first_step, in place. dus (ni, 4) gets dU at step
-    starts when record is True. Returns False if the state became non-finite."""
+    starts when record is True; du and rotor carry the warm starts from stage to stage.
+    Returns False if the state became non-finite."""
+    Jg = np.empty((1, 1))
     N = z.shape[0]
     kz, zs, acc = work[0], work[1], work[2]
     for i in range(ni):
         s = first_step + i
         t0 = s * h
-        rhs(z, t0, tgt[2 * s], P, kz, du)
+        _stage(z, t0, tgt[2 * s], P, kz, du, rotor, Jg, False)
         if record:
             for c in range(N_CONTROLS):
                 dus[i, c] = du[c]
         for c in range(N):
             acc[c] = kz[c]
             zs[c] = z[c] + 0.5 * h * kz[c]
-        rhs(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du)
+        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, False)
         for c in range(N):
             acc[c] += 2.0 * kz[c]
             zs[c] = z[c] + 0.5 * h * kz[c]
-        rhs(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du)
+        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, False)
         for c in range(N):
             acc[c] += 2.0 * kz[c]
             zs[c] = z[c] + h * kz[c]
-        rhs(zs, t0 + h, tgt[2 * s + 2], P, kz, du)
+        _stage(zs, t0 + h, tgt[2 * s + 2], P, kz, du, rotor, Jg, False)
         total = 0.0
         for c in range(N):
             z[c] += (h / 6.0) * (acc[c] + kz[c])
@@ -186,10 +413,91 @@ def segment_ends(Z, P, tgt, ends):
         work = np.empty((3, N))
         du = np.empty(N_CONTROLS)
         dus = np.empty((1, N_CONTROLS))
-        ok = _integrate(z, j * ni, ni, P[P_H], tgt, P, work, du, dus, False)
+        rotor = np.empty(WS_LEN)
+        _fresh(P, du, rotor)
+        ok = _integrate(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, dus, False)
         if not ok:
             z[:] = np.nan
         ends[j] = z
+
+
+@njit
+def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi):
+    """RK4 over ni steps with the Gauss-Newton variational equations: z in place, Phi (N, N)
+    from the identity to the RK4 map's derivative with the dropped terms left out. Returns
+    False if the state became non-finite."""
+    N = z.shape[0]
+    kz, zs, acc = work[0], work[1], work[2]
+    Jg = np.empty((N, N))
+    Ps = np.empty((N, N))
+    Kacc = np.empty((N, N))
+    for a in range(N):
+        for b in range(N):
+            Phi[a, b] = 1.0 if a == b else 0.0
+    for i in range(ni):
+        s = first_step + i
+        t0 = s * h
+        for a in range(N):
+            zs[a] = z[a]
+            for b in range(N):
+                Ps[a, b] = Phi[a, b]
+        for stage in range(4):
+            if stage == 0:
+                ts, k2 = t0, 2 * s
+            elif stage == 3:
+                ts, k2 = t0 + h, 2 * s + 2
+            else:
+                ts, k2 = t0 + 0.5 * h, 2 * s + 1
+            _stage(zs, ts, tgt[k2], P, kz, du, rotor, Jg, True)
+            K = Jg @ Ps
+            w = 1.0 if stage == 0 or stage == 3 else 2.0
+            c = 0.5 * h if stage < 2 else h
+            for a in range(N):
+                if stage == 0:
+                    acc[a] = kz[a]
+                else:
+                    acc[a] += w * kz[a]
+                if stage < 3:
+                    zs[a] = z[a] + c * kz[a]
+                for b in range(N):
+                    if stage == 0:
+                        Kacc[a, b] = K[a, b]
+                    else:
+                        Kacc[a, b] += w * K[a, b]
+                    if stage < 3:
+                        Ps[a, b] = Phi[a, b] + c * K[a, b]
+        total = 0.0
+        for a in range(N):
+            z[a] += (h / 6.0) * acc[a]
+            total += z[a]
+            for b in range(N):
+                Phi[a, b] += (h / 6.0) * Kacc[a, b]
+        if not np.isfinite(total):
+            return False
+    return True
+
+
+@jit(parallel=True)
+def segment_gauss_newton(Z, P, tgt, ends, G):
+    """End states and Gauss-Newton segment Jacobians G_j (NS, N, N) in one pass: the exact
+    variational equations of RK4 except for the lambda-weighted second derivatives of the model
+    (and of f_u in the control law), which are left out (module docstring)."""
+    ns = Z.shape[0] - 1
+    ni = int(P[P_NI])
+    N = Z.shape[1]
+    for j in prange(ns):
+        z = Z[j].copy()
+        work = np.empty((3, N))
+        du = np.empty(N_CONTROLS)
+        Phi = np.empty((N, N))
+        rotor = np.empty(WS_LEN)
+        _fresh(P, du, rotor)
+        ok = _integrate_gn(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, Phi)
+        if not ok:
+            z[:] = np.nan
+            Phi[:, :] = np.nan
+        ends[j] = z
+        G[j] = Phi
 
 
 @jit(parallel=True)
@@ -209,7 +517,9 @@ def segment_fd(Z, P, tgt, steps, base, G):
                 z[a] = Z[j, a]
             z[c] = Z[j, c] + steps[j, c]
             dz = z[c] - Z[j, c]
-            ok = _integrate(z, j * ni, ni, P[P_H], tgt, P, work, du, dus, False)
+            rotor = np.empty(WS_LEN)
+            _fresh(P, du, rotor)
+            ok = _integrate(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, dus, False)
             for a in range(N):
                 G[j, a, c] = (z[a] - base[j, a]) / dz if ok else np.nan
 
@@ -225,10 +535,12 @@ def segment_trajectories(Z, P, tgt, traj, ctrl):
         work = np.empty((3, N))
         du = np.empty(N_CONTROLS)
         dus = np.empty((1, N_CONTROLS))
+        rotor = np.empty(WS_LEN)
+        _fresh(P, du, rotor)
         for i in range(ni):
             s = j * ni + i
             traj[s] = z
-            _integrate(z, s, 1, P[P_H], tgt, P, work, du, dus, True)
+            _integrate(z, s, 1, P[P_H], tgt, P, work, du, rotor, dus, True)
             ctrl[s] = dus[0]
 
 
