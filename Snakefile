@@ -9,7 +9,7 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
 )
 sys.path.insert(0, workflow.basedir)
 
-from rotorstudy.config import linear_slice, trim_slice, validate_config
+from rotorstudy.config import check_config_files, linear_slice, trim_slice, validate_config
 from rotorstudy.errors import ConfigError
 
 
@@ -24,6 +24,8 @@ if workflow.config_settings.configfiles:
     config.update(workflow.config_settings.overwrite_config)
 
 try:
+    # the files themselves first: a duplicate key is an error here too, not a silent override
+    check_config_files(workflow.config_settings.configfiles or ["config/config.yaml"])
     validate_config(config)
 except ConfigError as err:
     sys.exit(f"rotorstudy: {err}")
@@ -49,6 +51,7 @@ rule all:
                flight=config.get("linearize", {}).get("flights", [])),
         expand("results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc", zip,
                **solve_wildcards(config)),
+        [r["path"] for r in start_study_runs(config) if r["own"]],
         expand("results/figures/{fig}.png", fig=configured_figures()),
         expand("results/tables/iteration_cost.{ext}", ext=("csv", "md"))
         if solution_paths(config, "grids", "bobup") else [],

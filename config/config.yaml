@@ -58,6 +58,9 @@ solve:
   tolerance: 1.0e-8       # scaled maximum norm of the Newton correction
   max_iterations: 40
   jacobian: exact         # exact (variational equations) | fd (forward differences, the paper's)
+  nonlinear_jacobian: gauss_newton   # M3, M4: gauss_newton (variational, no 2nd derivatives) | fd
+  nonlinear_reuse: 4      # M3, M4: keep the Gauss-Newton blocks up to 4 iterations ...
+  nonlinear_broyden: true # ... with Broyden updates (as fast per iteration count, half the cost)
   reuse: 0                # iterations that may keep the Jacobian blocks (0: full Newton)
   broyden: false
   reduced: exact          # psi_dot of the cost from the full state (exact) | linearised
@@ -66,8 +69,19 @@ solve:
     minimum: 1.0e-4       # below this the solve is declared diverged
   grids:
     - {maneuver: [bobup, slalom, turn], model: [M1, M2], ns: 1500, ni: 6, start: impulsive}
-    # M4 (nonlinear, 21 states) warm-started from the M2 solution; finite-difference segment
-    # blocks (exact blocks for M4 are not implemented yet): about 4 minutes per Newton iteration
-    - {maneuver: bobup, model: M4, ns: 1500, ni: 6, start: "warm:M2-NS1500-NI6"}
+    # the nonlinear models warm-started from the linear model with their states (DESIGN section 7)
+    - {maneuver: [bobup, slalom, turn], model: M3, ns: 1500, ni: 6, start: "warm:M1-NS1500-NI6"}
+    - {maneuver: [bobup, slalom, turn], model: M4, ns: 1500, ni: 6, start: "warm:M2-NS1500-NI6"}
   ns_study: {maneuver: bobup, model: M1, ns: [20, 30, 40, 50, 100, 200], ni: 6}
   ni_study: {maneuver: bobup, model: M1, ns: 50, ni: [2, 4, 6, 8]}
+  # Fig. 9: the M3 bob-up from the impulsive start, from M1 (the grids run) and from M2
+  start_study:
+    maneuver: bobup
+    model: M3
+    ns: 1500
+    ni: 6
+    starts: [impulsive, "warm:M1-NS1500-NI6", "warm:M2-NS1500-NI6"]
+    max_iterations: 15
+  # Fig. 21: the M3 slalom at several NS (NS1500 is the grids run), warm-started from M1
+  ns_solution_study: {maneuver: slalom, model: M3, ns: [150, 300, 600, 1500], ni: 6,
+                      start: "warm:M1-NS1500-NI6"}

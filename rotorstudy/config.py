@@ -77,6 +77,13 @@ def _read_yaml(path):
         raise ConfigError(f"{path}: not valid YAML: {exc}") from exc
 
 
+def check_config_files(paths):
+    """Re-read configuration files with the duplicate-key check (Snakemake's own loader keeps
+    the last of two equal keys silently); raise :class:`ConfigError` on the first problem."""
+    for path in paths:
+        _read_yaml(path)
+
+
 def load_config(path_or_dict, base_dir=None):
     """Read (if given a path) and validate a study configuration.
 
@@ -344,6 +351,8 @@ def _reference_problems(cfg):
 
 #: keys of a manoeuvre entry that the solver reads (not rotorstudy.maneuvers)
 SOLVER_MANEUVER_KEYS = ("weights", "terminal")
+#: studies under solve that are lists of runs like grids entries
+RUN_STUDIES = ("ns_study", "ni_study", "ns_solution_study")
 
 
 def _as_list(value):
@@ -375,12 +384,22 @@ def _maneuver_problems(cfg):
     if sc.get("broyden") and sc.get("reuse", 0) < 1:
         problems.append("solve.broyden: got True; allowed: only with solve.reuse >= 1 "
                         "(Broyden updates the blocks kept between rebuilds)")
+    if sc.get("nonlinear_broyden", sc.get("broyden")) and sc.get(
+            "nonlinear_reuse", sc.get("reuse", 0)) < 1:
+        problems.append("solve.nonlinear_broyden: got True; allowed: only with "
+                        "solve.nonlinear_reuse >= 1 (Broyden updates the blocks kept between "
+                        "rebuilds)")
     damping = sc.get("damping", {})
     if damping.get("minimum", 0) > damping.get("initial", 1):
         problems.append(f"solve.damping.minimum: got {damping['minimum']!r}; allowed: at most "
                         f"solve.damping.initial ({damping['initial']!r})")
     where = [(f"solve.grids[{i}]", run) for i, run in enumerate(sc.get("grids", []))]
-    where += [(f"solve.{key}", sc[key]) for key in ("ns_study", "ni_study") if key in sc]
+    where += [(f"solve.{key}", sc[key]) for key in RUN_STUDIES if key in sc]
+    if "start_study" in sc:
+        name = sc["start_study"]["maneuver"]
+        if name not in maneuvers:
+            problems.append(f"solve.start_study.maneuver: got {name!r}; allowed: one of "
+                            + (", ".join(maneuvers) or "(no maneuvers configured)"))
     for path, run in where:
         for name in _as_list(run["maneuver"]):
             if name not in maneuvers:
@@ -407,6 +426,21 @@ def _maneuver_problems(cfg):
             elif (man, m, rns, rni) not in starts:
                 problems.append(f"{path}.start: got {start!r}; allowed: a configured run of "
                                 f"manoeuvre {man!r} (add {m} NS{rns} NI{rni} to solve.grids)")
+    if "start_study" in sc:
+        st = sc["start_study"]
+        for i, start in enumerate(st["starts"]):
+            if not start.startswith("warm:"):
+                continue
+            m, rest = start[len("warm:"):].split("-NS")
+            rns, rni = (int(v) for v in rest.split("-NI"))
+            key = (st["maneuver"], m, rns, rni)
+            if key == (st["maneuver"], st["model"], int(st["ns"]), int(st["ni"])):
+                problems.append(f"solve.start_study.starts[{i}]: got {start!r}; a solve cannot "
+                                "start from itself")
+            elif key not in starts:
+                problems.append(f"solve.start_study.starts[{i}]: got {start!r}; allowed: a "
+                                f"configured run of manoeuvre {st['maneuver']!r} (add {m} "
+                                f"NS{rns} NI{rni} to solve.grids)")
     return problems
 
 
@@ -530,7 +564,7 @@ def solve_runs(cfg, models=None):
         (maneuver, model, ns, ni) once.
     """
     sc = cfg.get("solve", {})
-    entries = list(sc.get("grids", [])) + [sc[k] for k in ("ns_study", "ni_study") if k in sc]
+    entries = list(sc.get("grids", [])) + [sc[k] for k in RUN_STUDIES if k in sc]
     seen, out = set(), []
     for entry in entries:
         for man, model, ns, ni, start in _expand_run(entry):
@@ -542,12 +576,52 @@ def solve_runs(cfg, models=None):
 
 
 SOLUTION_PATH = "results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc"
+#: solutions of the start study whose start no grids run has
+START_STUDY_PATH = "results/solutions/{maneuver}/starts/{model}-NS{ns}-NI{ni}-{start}.nc"
+
+
+def start_tag(start):
+    """File-name tag of a start method: ``impulsive`` or the source run (``M1-NS1500-NI6``)."""
+    return start[len("warm:"):] if start.startswith("warm:") else start
+
+
+def start_study_runs(cfg):
+    """The solves of ``solve.start_study`` (Fig. 9), each with the file that holds it.
+
+    A start that the grids (or studies) already run for the same (manoeuvre, model, NS, NI)
+    reuses that solution file; the others get their own file (:data:`START_STUDY_PATH`).
+
+    Returns
+    -------
+    list of dict
+        ``{"maneuver", "model", "ns", "ni", "start", "path", "own"}``, in the order of
+        ``starts``; ``own`` is True for the files the start study itself makes.
+    """
+    st = cfg.get("solve", {}).get("start_study")
+    if not st:
+        return []
+    man, model, ns, ni = st["maneuver"], st["model"], int(st["ns"]), int(st["ni"])
+    existing = {(r["maneuver"], r["model"], r["ns"], r["ni"]): r["start"] for r in solve_runs(cfg)}
+    out = []
+    for start in st["starts"]:
+        if existing.get((man, model, ns, ni)) == start:
+            path, own = SOLUTION_PATH.format(maneuver=man, model=model, ns=ns, ni=ni), False
+        else:
+            path = START_STUDY_PATH.format(maneuver=man, model=model, ns=ns, ni=ni,
+                                           start=start_tag(start))
+            own = True
+        out.append({"maneuver": man, "model": model, "ns": ns, "ni": ni, "start": start,
+                    "path": path, "own": own})
+    return out
 
 
 def solution_paths(cfg, source, maneuver=None):
     """Solution files of one part of ``solve``: ``source`` is ``"grids"`` (then only the runs of
-    ``maneuver``), ``"ns_study"`` or ``"ni_study"``; in configuration order, each once."""
+    ``maneuver``), ``"ns_study"``, ``"ni_study"``, ``"ns_solution_study"`` or ``"start_study"``;
+    in configuration order, each once."""
     sc = cfg.get("solve", {})
+    if source == "start_study":
+        return [r["path"] for r in start_study_runs(cfg)]
     entries = list(sc.get("grids", [])) if source == "grids" else (
         [sc[source]] if source in sc else [])
     out = []
@@ -606,10 +680,19 @@ def solve_slice(cfg, maneuver):
     """
     flight = maneuver_flight(cfg, maneuver)
     settings = {k: v for k, v in cfg["solve"].items()
-                if k not in ("grids", "ns_study", "ni_study")}
+                if k not in ("grids", "start_study") + RUN_STUDIES}
     return copy.deepcopy({"aircraft": cfg["aircraft"], "flights": {flight: cfg["flights"][flight]},
                           "maneuvers": {maneuver: cfg["maneuvers"][maneuver]},
                           "solve": settings})
+
+
+def start_study_slice(cfg, maneuver):
+    """:func:`solve_slice` for a solve of the start study, with its own iteration limit."""
+    out = solve_slice(cfg, maneuver)
+    st = cfg["solve"].get("start_study", {})
+    if "max_iterations" in st:
+        out["solve"]["max_iterations"] = int(st["max_iterations"])
+    return out
 
 
 def config_hash(cfg):

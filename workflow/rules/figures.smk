@@ -1,6 +1,6 @@
 # The paper's figures and the iteration-cost table, from the solution files alone (DESIGN section 8).
-# A figure is built when the configuration has the solves it draws; Figs. 9 and 21 (M3 start and
-# NS studies) need M3 runs, which the committed configurations do not have yet.
+# A figure is built when the configuration has the solves it draws (Fig. 9: solve.start_study,
+# Fig. 21: solve.ns_solution_study).
 from rotorstudy.config import solution_paths
 
 # figure -> (part of solve, manoeuvre)
@@ -10,6 +10,7 @@ FIGURE_SOURCES = {
     "fig06_turn_heading": ("grids", "turn"),
     "fig07_ns_study": ("ns_study", None),
     "fig08_ni_study": ("ni_study", None),
+    "fig09_start_study": ("start_study", None),
     "fig10_bobup_controls": ("grids", "bobup"),
     "fig11_bobup_attitudes": ("grids", "bobup"),
     "fig12_bobup_costates": ("grids", "bobup"),
@@ -21,6 +22,7 @@ FIGURE_SOURCES = {
     "fig18_turn_costates": ("grids", "turn"),
     "fig19_iteration_time": ("grids", "bobup"),
     "fig20_call_ratio": ("grids", "bobup"),
+    "fig21_slalom_ns": ("ns_solution_study", None),
 }
 
 

@@ -231,6 +231,26 @@ properties:
       jacobian:
         description: segment Jacobian blocks, exact (variational equations) or fd (forward differences)
         enum: [exact, fd]
+      nonlinear_jacobian:
+        description: >-
+          segment Jacobian blocks of M3 and M4, gauss_newton (variational equations without the
+          costate-weighted second derivatives of the model; linear convergence) or fd (forward
+          differences, the paper's way)
+        enum: [gauss_newton, fd]
+      nonlinear_reuse:
+        description: >-
+          as reuse, for M3 and M4 (default: reuse); Gauss-Newton blocks converge as fast when kept
+          a few iterations, and an iteration that keeps them costs about half [-]
+        type: integer
+        minimum: 0
+      nonlinear_fd_fallback:
+        description: >-
+          M3, M4 with gauss_newton blocks: switch to finite-difference blocks (Newton proper)
+          when the damping on fresh Gauss-Newton blocks falls below 0.01 near the solution (residual below 1e-3 of the initial), or where it would be declared diverged (default true)
+        type: boolean
+      nonlinear_broyden:
+        description: as broyden, for M3 and M4 (default broyden; needs nonlinear_reuse >= 1)
+        type: boolean
       reuse:
         description: iterations that may keep the blocks of the last rebuild (0 = full Newton) [-]
         type: integer
@@ -311,6 +331,51 @@ properties:
             minItems: 1
             items: {$ref: "#/$defs/ns"}
           ni: {$ref: "#/$defs/ni"}
+      ns_solution_study:
+        description: >-
+          the effect of the number of shooting segments on the solution (paper Fig. 21: M3
+          slalom); runs like grids entries
+        type: object
+        additionalProperties: false
+        required: [maneuver, model, ns, ni]
+        properties:
+          maneuver: {$ref: "#/$defs/name", description: manoeuvre (a name from maneuvers)}
+          model: {$ref: "#/$defs/model"}
+          ns:
+            description: numbers of shooting segments [-]
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/ns"}
+          ni: {$ref: "#/$defs/ni"}
+          start:
+            description: initial guess, as in grids (impulsive or warm:MODEL-NSx-NIy)
+            type: string
+            pattern: "^(impulsive|warm:M[1-4]-NS[0-9]+-NI[0-9]+)$"
+      start_study:
+        description: >-
+          one solve from several initial guesses (paper Fig. 9: M3 bob-up from the impulsive
+          start, from M1 and from M2); a start that a grids run already has reuses its file
+        type: object
+        additionalProperties: false
+        required: [maneuver, model, ns, ni, starts]
+        properties:
+          maneuver: {$ref: "#/$defs/name", description: manoeuvre (a name from maneuvers)}
+          model: {$ref: "#/$defs/model"}
+          ns: {$ref: "#/$defs/ns"}
+          ni: {$ref: "#/$defs/ni"}
+          starts:
+            description: initial guesses (impulsive or warm:MODEL-NSx-NIy, a configured run)
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              type: string
+              pattern: "^(impulsive|warm:M[1-4]-NS[0-9]+-NI[0-9]+)$"
+          max_iterations:
+            description: Newton iteration limit for these solves (default solve.max_iterations) [-]
+            type: integer
+            minimum: 1
+            maximum: 1000
       ni_study:
         description: convergence study in the number of RK4 steps per segment (paper Fig. 8)
         type: object
