@@ -451,6 +451,17 @@ def _save(fig, path):
     return path
 
 
+def _limit_y(ax, arrays):
+    """y limits from the finite values of ``arrays`` (5 % margin), if there are any."""
+    vals = [a[np.isfinite(a)] for a in arrays]
+    vals = np.concatenate(vals) if vals else np.empty(0)
+    if vals.size == 0:
+        return
+    lo, hi = float(vals.min()), float(vals.max())
+    pad = 0.05 * (hi - lo) if hi > lo else max(abs(hi), 1.0) * 0.05
+    ax.set_ylim(lo - pad, hi + pad)
+
+
 def _time_histories(datasets, path, number, caption, panels, base_keys=("model",),
                     color_by="model", quiet_missing=(), targets=True):
     """Figure of time histories, one panel per (source, name), one curve per solution.
@@ -463,21 +474,29 @@ def _time_histories(datasets, path, number, caption, panels, base_keys=("model",
     fig, axes = _new_figure(FIGSIZE if n == 1 else FIGSIZE_PANELS, *shape)
     keys = _distinguishing_keys(datasets, base_keys)
     styles = _styles(datasets, color_by)
+    # a run that did not converge is drawn (grey dashes) but does not set the axis limits when
+    # converged runs share the panel: its last iterate can be far off (thousands of degrees)
+    any_converged = any(is_converged(ds) for ds in datasets)
     for ax, (source, name) in zip(axes, panels):
         drawn = False
         ylabel = _axis_label(name, source)
+        limits = []
         for ds, style in zip(datasets, styles):
             s = plotted_series(ds, name, source, quiet=name in quiet_missing)
             if s is None:
                 continue
             ax.plot(s.time, s.values, label=solution_label(ds, keys), **style)
+            if is_converged(ds) or not any_converged:
+                limits.append(np.asarray(s.values, dtype=float))
             drawn = True
         if targets and source == "x":
             for ds in datasets:
                 s = plotted_series(ds, name, "target")
                 if s is not None:
                     ax.plot(s.time, s.values, label="prescribed path (target)", **TARGET_STYLE)
+                    limits.append(np.asarray(s.values, dtype=float))
                     break
+        _limit_y(ax, limits)
         if not drawn:
             _no_data(ax)
         ax.set_ylabel(ylabel)
