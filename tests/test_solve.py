@@ -121,18 +121,28 @@ def test_runs_and_wildcards_of_the_committed_configs():
     keys = {(r["maneuver"], r["model"], r["ns"], r["ni"]) for r in runs}
     assert len(keys) == len(runs)
     for man in ("bobup", "slalom", "turn"):
-        for model in ("M1", "M2"):
+        for model in ("M1", "M2", "M3", "M4"):
             assert (man, model, 1500, 6) in keys
+    assert {("slalom", "M3", ns, 6) for ns in (150, 300, 600, 1500)} <= keys
     assert {("bobup", "M1", ns, 6) for ns in (20, 30, 40, 50, 100, 200)} <= keys
     assert {("bobup", "M1", 50, ni) for ni in (2, 4, 6, 8)} <= keys
     w = solve_wildcards(CI)
-    assert len(set(map(len, w.values()))) == 1 and set(w["model"]) == {"M1", "M2"}
+    assert len(set(map(len, w.values()))) == 1
+    assert set(w["model"]) == {"M1", "M2", "M3", "M4"}
     assert solve_start(CI, "bobup", "M1", "100", "4") == "impulsive"
     assert maneuver_flight(CI, "turn") == "v60" and maneuver_flight(CI, "bobup") == "hover"
     sl = solve_slice(CI, "turn")
     assert set(sl) == {"aircraft", "flights", "maneuvers", "solve"}
     assert list(sl["flights"]) == ["v60"]
-    assert "grids" not in sl["solve"]
+    assert "grids" not in sl["solve"] and "start_study" not in sl["solve"]
+    # the start study: the grids run from M1 reuses its file, the others get their own
+    from rotorstudy.config import start_study_runs
+
+    st = start_study_runs(load_config(ROOT / "config" / "config.yaml", base_dir=ROOT))
+    assert [r["start"] for r in st] == ["impulsive", "warm:M1-NS1500-NI6", "warm:M2-NS1500-NI6"]
+    assert [r["own"] for r in st] == [True, False, True]
+    assert st[1]["path"] == "results/solutions/bobup/M3-NS1500-NI6.nc"
+    assert st[2]["path"] == "results/solutions/bobup/starts/M3-NS1500-NI6-M2-NS1500-NI6.nc"
 
 
 def test_models_m3_m4_in_a_grid_are_built():

@@ -2,7 +2,9 @@
 
 A short, gentle bob-up (1 m over 1 s, 1.2 s horizon) keeps the grid small (NS 30 x NI 8, an RK4
 step of 5 ms, inside RK4's stability region for the 92 rad/s advancing flap mode) so the test
-runs in the suite; the segment blocks of M4 come from finite differences (the paper's way).
+runs in the suite. M4's segment blocks are the Gauss-Newton variational equations (the default);
+one test checks them against finite differences where the terms they drop vanish, and that the
+paper's finite-difference blocks converge to the same solution.
 """
 import copy
 from pathlib import Path
@@ -25,7 +27,7 @@ def cfg():
     c["aircraft"] = str(ROOT / c["aircraft"])
     c["maneuvers"]["short_bobup"] = {"type": "bobup", "amplitude": 1.0, "t_entry": 0.1,
                                      "t_finish": 1.1, "t_final": 1.2, "start": "hover"}
-    c["solve"]["max_iterations"] = 8
+    c["solve"]["max_iterations"] = 25
     return c
 
 
@@ -54,8 +56,10 @@ def m4(cfg, hover_linear, m2):
 def test_m4_from_m2_converges_and_is_optimal(m4, m2, hover_linear):
     a = m4.attrs
     assert a["converged"] == 1, a["message"]
-    assert a["model"] == "M4" and a["jacobian"] == "fd" and a["start"].startswith("warm:")
-    assert a["iterations"] <= 5
+    assert a["model"] == "M4" and a["jacobian"] == "gauss_newton"
+    assert a["start"].startswith("warm:")
+    # Gauss-Newton converges linearly: measured 13 iterations, residual falling ~5x per iteration
+    assert a["iterations"] <= 20
     # necessary conditions on the integration grid, jumps and boundary conditions
     assert float(np.abs(m4.hamiltonian_gradient).max()) < 1e-6
     assert a["max_jump"] < 1e-7 and a["max_boundary"] < 1e-7
@@ -88,3 +92,97 @@ def test_m4_start_that_cannot_converge_is_flagged(cfg, hover_linear):
     ds = solve.run(c, "short_bobup", "M4", 10, 4, hover_linear)
     assert ds.attrs["converged"] == 0
     assert ds.attrs["reason"] in ("too many iterations", "diverged", "integration blew up")
+
+
+def _nl_problem(cfg, hover_linear, m2):
+    from rotorstudy.shooting import MultipleShooting
+
+    prob = solve.nonlinear_problem(cfg, "short_bobup", "M4", hover_linear)
+    gn = MultipleShooting(prob, NS, NI, jacobian="gauss_newton")
+    fd = MultipleShooting(prob, NS, NI, jacobian="fd")
+    Z0 = solve.warm_start_nodes(prob, m2, gn.t_nodes)
+    return prob, gn, fd, Z0
+
+
+def test_gauss_newton_blocks_are_exact_where_the_dropped_terms_vanish(cfg, hover_linear, m2):
+    """With Q = 0 and lambda = 0 at the nodes the costates stay zero along every segment, so the
+    costate-weighted second derivatives that Gauss-Newton leaves out are zero: the blocks must
+    then equal the derivative of the segment map (central differences, error O(step^2))."""
+    from rotorstudy.kernels import shooting_nl as kn
+
+    prob, gn, fd, Z0 = _nl_problem(cfg, hover_linear, m2)
+    n = prob.n
+    for ms in (gn, fd):
+        o = int(ms.P[kn.P_OFF_Q])
+        ms.P[o:o + 12] = 0.0
+    Z = Z0.copy()
+    Z[:, n + 1:2 * n + 1] = 0.0
+    G, ends, _, _ = gn.blocks(Z)
+    steps = 0.1 * fd._fd_steps(Z)
+    Gp, Gm = np.empty_like(G), np.empty_like(G)
+    kn.segment_fd(Z, fd.P, fd.tgt, steps, ends, Gp)
+    kn.segment_fd(Z, fd.P, fd.tgt, -steps, ends, Gm)
+    Gc = 0.5 * (Gp + Gm)
+    assert np.abs(G - Gc).max() < 1e-5 * np.abs(Gc).max()
+    # with the tracking weights on, the dropped terms are not zero (the test can fail)
+    prob, gn, fd, Z0 = _nl_problem(cfg, hover_linear, m2)
+    Gw, _, _, _ = gn.blocks(Z0)
+    Gf, _, _, _ = fd.blocks(Z0)
+    assert np.abs(Gw - Gf).max() > 1e-2 * np.abs(Gf).max()
+
+
+def test_gauss_newton_and_fd_blocks_reach_the_same_solution(cfg, hover_linear, m2, m4):
+    """The residual is exact in both modes: the fixed point is the same to the tolerance."""
+    prob, gn, fd, Z0 = _nl_problem(cfg, hover_linear, m2)
+    res = fd.solve(Z0)
+    assert res.success and res.nit <= 5          # Newton: quadratic (3 iterations measured)
+    assert res.cost == pytest.approx(m4.attrs["cost"], rel=1e-9)
+    assert np.abs(res.u - (m4.u.values - prob.u_trim)).max() < 1e-7
+
+
+def test_fast_rotor_m4_approaches_m3(cfg, hover_linear):
+    """A rotor made very fast (``rotor_time_factor`` k: the derivatives of M4's inflow and flap
+    states times k) sits on its equilibrium, which is M3's quasi-static rotor: as k grows the
+    M4 solution approaches M3's. Measured at NS60-NI16 (RK4 stable for k = 3): cost gap
+    -0.226 (k = 1) -> -0.110 (k = 3), max |w(M4) - w(M3)| 0.11 -> 0.07 m/s. A floor remains: M3
+    also leaves out the body accelerations' coupling into the flap equations.
+
+    The rotor costates of the start are scaled by 1/k (k enters the costate equations through
+    f_x^T lambda), continuing from the k = 1 solution.
+    """
+    from rotorstudy.kernels import params as kp
+    from rotorstudy.shooting import MultipleShooting
+
+    ns, ni = 60, 16
+    m1 = solve.run(cfg, "short_bobup", "M1", ns, ni, hover_linear)
+    m2 = solve.run(cfg, "short_bobup", "M2", ns, ni, hover_linear)
+    p3 = solve.nonlinear_problem(cfg, "short_bobup", "M3", hover_linear)
+    ms3 = MultipleShooting(p3, ns, ni, jacobian="gauss_newton", max_iterations=30)
+    r3 = ms3.solve(solve.warm_start_nodes(p3, m1, ms3.t_nodes))
+    assert r3.success, r3.message
+    gaps, prev = {}, None
+    for k in (1.0, 3.0):
+        p4 = solve.nonlinear_problem(cfg, "short_bobup", "M4", hover_linear)
+        p4.aircraft.params[kp.P_KROTOR] = k
+        ms4 = MultipleShooting(p4, ns, ni, jacobian="gauss_newton", max_iterations=40)
+        if prev is None:
+            Z0 = solve.warm_start_nodes(p4, m2, ms4.t_nodes)
+        else:
+            Z0 = prev.Z.copy()
+            Z0[:, 22 + 12:22 + 21] /= k
+        r4 = ms4.solve(Z0)
+        assert r4.success, (k, r4.message)
+        w = p4.state_names.index("w")
+        gaps[k] = (abs(r4.cost - r3.cost), float(np.abs(r4.y[:, w] - r3.y[:, w]).max()))
+        prev = r4
+    assert gaps[1.0][0] > 0.02 * r3.cost           # the physical rotor does differ from M3
+    assert gaps[3.0][0] < 0.6 * gaps[1.0][0]
+    assert gaps[3.0][1] < 0.75 * gaps[1.0][1]
+
+
+def test_m4_solve_is_bit_identical_twice(cfg, hover_linear, m2, m4):
+    """numba's parallel segments write only their own rows: the same numbers on a second run."""
+    again = solve.run(cfg, "short_bobup", "M4", NS, NI, hover_linear, start=m2, threads=2)
+    for name in ("x", "u", "costate", "residual"):
+        np.testing.assert_array_equal(again[name].values, m4[name].values, err_msg=name)
+    assert again.attrs["cost"] == m4.attrs["cost"]

@@ -1,0 +1,97 @@
+"""A pipeline killed mid-run leaves no file that looks finished, and a rerun resumes and gives the
+same numbers as an uninterrupted computation.
+
+Runs Snakemake on the trim and linearisation of one flight (the reduced configuration), kills the
+whole process group with SIGKILL once the trim file exists (the linearisation is then running),
+checks what is left, reruns, and compares every number with the same stages computed in-process.
+"""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from rotorstudy import io, linearize, trim
+from rotorstudy.config import linear_slice, load_config, trim_slice
+
+from conftest import ROOT
+
+TARGETS = ["results/trim/hover.nc", "results/linear/hover.nc"]
+
+
+def _snakemake(workdir, *extra, **kw):
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+           str(workdir), "--cores", "1", "--configfile", str(ROOT / "config" / "ci.yaml"),
+           "--config", f"aircraft={ROOT / 'config' / 'aircraft' / 'bo105.yaml'}",
+           "--rerun-incomplete", *extra, *TARGETS]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True, **kw)
+
+
+def _numbers(ds):
+    return {k: np.asarray(v.values) for k, v in ds.data_vars.items()}
+
+
+@pytest.mark.skipif(not hasattr(os, "killpg"), reason="needs POSIX process groups")
+def test_killed_run_leaves_no_finished_looking_file_and_resumes(tmp_path):
+    proc = _snakemake(tmp_path)
+    trim_file = tmp_path / TARGETS[0]
+    deadline = time.monotonic() + 600
+    while not trim_file.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be killed:\n" + \
+        proc.stdout.read().decode(errors="replace")
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    # every output present is complete; nothing half-written sits under an output's name
+    cfg = load_config(ROOT / "config" / "ci.yaml", base_dir=ROOT)
+    cfg["aircraft"] = str(ROOT / "config" / "aircraft" / "bo105.yaml")
+    io.read_dataset(trim_file, expect_vars=("x", "u", "converged"),
+                    config=trim_slice(cfg, "hover"))
+    lin_file = tmp_path / TARGETS[1]
+    if lin_file.exists():                  # finished just before the kill: must be whole
+        io.read_dataset(lin_file, expect_vars=("M", "K", "C"), config=linear_slice(cfg, "hover"))
+    # resume: a killed Snakemake leaves its lock, released by --unlock (README, troubleshooting)
+    unlock = _snakemake(tmp_path, "--unlock")
+    assert unlock.wait(timeout=300) == 0
+    rerun = _snakemake(tmp_path)
+    out, _ = rerun.communicate(timeout=900)
+    assert rerun.returncode == 0, out.decode(errors="replace")
+    got_trim = io.read_dataset(trim_file, config=trim_slice(cfg, "hover"))
+    got_lin = io.read_dataset(lin_file, config=linear_slice(cfg, "hover"))
+    # the same numbers as an uninterrupted computation of the same slices
+    want_trim = trim.run(trim_slice(cfg, "hover"), "hover")
+    want_lin = linearize.run(linear_slice(cfg, "hover"), "hover", want_trim)
+    for got, want in ((got_trim, want_trim), (got_lin, want_lin)):
+        a, b = _numbers(got), _numbers(want)
+        assert a.keys() == b.keys()
+        for k in a:
+            np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+@pytest.mark.parametrize("fault, message", [
+    ("duplicate", "duplicate key 'hover'"),
+    ("bad_value", "flights.hover.speed_kt: got -5.0"),
+])
+def test_snakemake_dry_run_stops_on_bad_config(tmp_path, fault, message):
+    """`snakemake -n` refuses a bad configuration before any job, naming the key; a duplicate
+    key (which Snakemake's own YAML loader would silently resolve to the last one) too."""
+    text = (ROOT / "config" / "ci.yaml").read_text()
+    hover = "  hover:\n    speed_kt: 0.0\n    flight_path_deg: 0.0\n    sideslip_deg: 0.0\n"
+    assert hover in text
+    if fault == "duplicate":
+        text = text.replace("flights:\n", "flights:\n" + hover, 1)
+    else:
+        text = text.replace(hover, hover.replace("speed_kt: 0.0", "speed_kt: -5.0"), 1)
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(text)
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+         str(tmp_path), "-n", "--cores", "1", "--configfile", str(cfg)],
+        capture_output=True, text=True, timeout=300)
+    assert out.returncode != 0
+    assert message in out.stdout + out.stderr
+    assert not (tmp_path / "results").exists()
