@@ -782,6 +782,12 @@ def write_iteration_cost_table(datasets, csv_path, md_path, paper=None):
              "Ours: wall time per Newton iteration after JIT warm-up, and model calls per "
              "iteration divided by one forward simulation (NS·NI·4 calls). Paper (Kim et al. "
              "2008, Figs. 19–20): bob-up NS1500-NI6, M1 = 45 s per iteration on a 2008 PC.", "",
+             "A call is one evaluation of the augmented right-hand side (states, cost, costates "
+             "and control law) or of its Jacobian. For M3 and M4 each such call evaluates the "
+             "model itself many times: exact Jacobians by complex step (about 25 evaluations "
+             "of M4, 18 rotor-averaged evaluations of M3) and the control law's inner "
+             "iterations, so their call ratio counts far fewer calls than model evaluations.",
+             "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for row in df.itertuples(index=False):
         conv = "yes" if row.converged else f"**no** ({row.reason or 'reason not recorded'})"
