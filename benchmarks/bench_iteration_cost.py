@@ -3,8 +3,9 @@
     python benchmarks/bench_iteration_cost.py [--ns 1500] [--ni 6] [--threads 2]
         [--models M1 M2 M3 M4] [--modes fast fd]
 
-Needs the pipeline's results/linear/hover.nc and, for the warm starts of M3 and M4, the bob-up
-solutions results/solutions/bobup/M1-NS{ns}-NI{ni}.nc and M2-... (run `snakemake --cores 2`).
+Needs the pipeline's results/linear/hover.nc (run `snakemake --cores 2`); the warm starts of M3
+and M4 are the bob-up solutions results/solutions/bobup/M1-NS{ns}-NI{ni}.nc and M2-..., solved
+here if missing.
 For every model and mode it runs exactly one Newton iteration (after JIT warm-up) from the start
 the study uses (M1, M2: impulsive; M3 from M1; M4 from M2) and prints the wall time of that
 iteration, relative to M1's in the same mode, and its call ratio (model right-hand-side and
@@ -34,7 +35,9 @@ def one_iteration(cfg, model, mode, ns, ni, lin, threads):
         prob = solve.nonlinear_problem(cfg, "bobup", model, lin)
         jac = "gauss_newton" if mode == "fast" else "fd"
         low = "M1" if model == "M3" else "M2"
-        src = io.read_dataset(ROOT / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc")
+        path = ROOT / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc"
+        src = (io.read_dataset(path) if path.exists()
+               else solve.run(cfg, "bobup", low, ns, ni, lin, threads=threads))
         Z0 = None
     ms = MultipleShooting(prob, ns, ni, jacobian=jac, max_iterations=1, threads=threads)
     if model in ("M3", "M4"):

@@ -259,9 +259,9 @@ def _stage(z, t, tg, P, out, du, rotor, Jg, want_jacobian):
     its Gauss-Newton Jacobian Jg (N, N) = d out / d z without the lambda-weighted second
     derivatives of the model (module docstring).
 
-    ``du`` and ``rotor`` (M3's quasi-static rotor state and rotor Jacobian, ROTOR_WS) enter as the
-    warm starts of the control law and of M3's rotor iteration (the previous stage's values) and
-    leave with the solution.
+    ``du`` and ``rotor`` (the workspace of WS_LEN: M3's rotor state and rotor Jacobian, the
+    control law's Hessian estimate) enter as the warm starts of the control law and of M3's
+    rotor iteration (the previous stage's values) and leave with the solution.
     """
     n, model, Q, R, Ut, Xt, Xdt = _unpack(P)
     Pac = _aircraft(P)
