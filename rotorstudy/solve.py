@@ -167,8 +167,8 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
     continuation : sequence of float, optional
         Continuation in the manoeuvre's amplitude: increasing fractions ending in 1 (e.g.
         ``[0.25, 0.5, 1.0]``). The first fraction is solved from the start scaled to it, each
-        further one from the last solution scaled to it: states, costates and the cost's
-        costate-free parts scale linearly (the cost quadratically), exact for a linear model.
+        further one from the last solution scaled to it: states and costates scale linearly,
+        the cost quadratically (exact for a linear model).
         Stops at the first fraction that does not converge, and reports that step.
     start_scale : float, optional
         Scale of a warm start's perturbations (continuation predictor): states and costates

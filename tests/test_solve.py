@@ -184,3 +184,21 @@ def test_weights_and_terminal_overrides_reach_the_problem(hover_lin):
     assert float(ds.r_weight.sel(control="delta_0")) == 1800.0
     assert ds.attrs["terminal"] == "u v w h"
     assert ds.attrs["converged"] == 1
+
+
+def test_amplitude_continuation_reaches_the_direct_solution(hover_lin, bobup_m1):
+    """Continuation through half the bob-up height ends at the direct solution. For a linear
+    model the solution nearly scales with the amplitude (only psi_dot in the cost, from the full
+    state, is nonlinear), so the scaled start of the last step is close: measured residual
+    3e-3, 2 iterations against the first step's 3."""
+    cfg = cfg_with()
+    ns, ni = int(bobup_m1.attrs["ns"]), int(bobup_m1.attrs["ni"])
+    ds = solve.run(cfg, "bobup", "M1", ns, ni, hover_lin, continuation=[0.5, 1.0])
+    a = ds.attrs
+    assert a["converged"] == 1 and a["continuation"] == "0.5 1"
+    first, last = (int(v) for v in a["continuation_iterations"].split())
+    assert last <= 2 < first
+    assert a["cost"] == pytest.approx(bobup_m1.attrs["cost"], rel=1e-9)
+    np.testing.assert_allclose(ds.u.values, bobup_m1.u.values, atol=1e-9)
+    with pytest.raises(ValueError, match="continuation"):
+        solve.run(cfg, "bobup", "M1", ns, ni, hover_lin, continuation=[1.0, 0.5])
