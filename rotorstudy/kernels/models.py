@@ -281,7 +281,6 @@ def m4_jacobians(x, u, t, P):
         uc[i] = u[i]
     f = m4_rhs(x, u, t, P)
     fx = np.empty((N4, n))
-    fu = np.empty((N4, m))
     for j in range(n):
         if _KINEMATIC_ONLY[j]:
             _kinematic_column(x, j, fx)
@@ -291,13 +290,7 @@ def m4_jacobians(x, u, t, P):
         xc[j] = x[j]
         for i in range(N4):
             fx[i, j] = d[i].imag / h
-    for j in range(m):
-        uc[j] = u[j] + 1j * h
-        d = m4_rhs(xc, uc, t, P)
-        uc[j] = u[j]
-        for i in range(N4):
-            fu[i, j] = d[i].imag / h
-    return f, fx, fu
+    return f, fx, m4_fu(x, u, t, P)
 
 
 @njit
@@ -347,15 +340,14 @@ def _rotor_chord(x, u, P, n_az, rotor, Jr, tol, max_iter):
 
 
 @njit
-def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
-    """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4).
+def _m3_ift(x, u, P, n_az, rotor, Jr, with_states):
+    """Quasi-static rotor solve and the implicit-function derivatives of M3.
 
-    The quasi-static rotor r (inflow and multiblade flap) solves the passage-averaged rotor
-    equations R(x, r, u) = 0; the body derivatives are the averages B(x, r, u). By the implicit
-    function theorem f_x = B_x - B_r R_r^-1 R_x and f_u = B_u - B_r R_r^-1 R_u, with every
-    partial derivative by complex step of the averaged M4 equations (exact). ``rotor`` is the
-    warm start, updated with the real solution; ``Jr`` (6, 6) the rotor Jacobian for the chord
-    iteration (:func:`_rotor_chord`; all zero: none yet), overwritten with the exact R_r here.
+    Returns f (12,) and D = B_z - B_r R_r^-1 R_z over the columns z: the 12 states and 4
+    controls (``with_states``) or the 4 controls alone; kinematics-only state columns are left
+    zero here (their derivative is not through the rotor). Every partial derivative by complex
+    step of the passage-averaged M4 equations. ``rotor`` is the warm start, updated with the
+    real solution; ``Jr`` is overwritten with the exact R_r.
     """
     h = 1e-30
     f = _rotor_chord(x, u, P, n_az, rotor, Jr, 1e-12, 20)
@@ -371,8 +363,10 @@ def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
     body = np.empty(N3, dtype=np.complex128)
     Rr = np.empty((6, 6))
     Br = np.empty((N3, 6))
-    Rz = np.empty((6, N3 + 4))
-    Bz = np.empty((N3, N3 + 4))
+    first = 0 if with_states else N3          # global column of local column 0
+    nc = N3 + 4 - first
+    Rz = np.zeros((6, nc))
+    Bz = np.zeros((N3, nc))
     for j in range(6):
         idx = _ROTOR_IDX[j]
         xf[idx] = rotor[j] + 1j * h
@@ -382,28 +376,40 @@ def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
             Rr[i, j] = res[i].imag / h
         for i in range(N3):
             Br[i, j] = body[i].imag / h
-    for j in range(N3 + 4):
-        if j < N3 and _KINEMATIC_ONLY[j]:
-            for i in range(6):
-                Rz[i, j] = 0.0
-            for i in range(N3):
-                Bz[i, j] = 0.0
-            continue
-        if j < N3:
-            xf[j] = x[j] + 1j * h
+    for k in range(nc):
+        g = first + k
+        if g < N3:
+            if _KINEMATIC_ONLY[g]:
+                continue
+            xf[g] = x[g] + 1j * h
         else:
-            uc[j - N3] = u[j - N3] + 1j * h
+            uc[g - N3] = u[g - N3] + 1j * h
         rotor_residual(xf, uc, P, n_az, 0.0, res, body)
-        if j < N3:
-            xf[j] = x[j]
+        if g < N3:
+            xf[g] = x[g]
         else:
-            uc[j - N3] = u[j - N3]
+            uc[g - N3] = u[g - N3]
         for i in range(6):
-            Rz[i, j] = res[i].imag / h
+            Rz[i, k] = res[i].imag / h
         for i in range(N3):
-            Bz[i, j] = body[i].imag / h
-    D = Bz - Br @ solve_or_nan(Rr, Rz)
+            Bz[i, k] = body[i].imag / h
     Jr[:, :] = Rr
+    return f, Bz - Br @ solve_or_nan(Rr, Rz)
+
+
+@njit
+def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
+    """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4).
+
+    The quasi-static rotor r (inflow and multiblade flap) solves the passage-averaged rotor
+    equations R(x, r, u) = 0; the body derivatives are the averages B(x, r, u). By the implicit
+    function theorem f_x = B_x - B_r R_r^-1 R_x and f_u = B_u - B_r R_r^-1 R_u, with every
+    partial derivative by complex step of the averaged M4 equations (exact, :func:`_m3_ift`).
+    ``rotor`` is the warm start, updated with the real solution; ``Jr`` (6, 6) the rotor
+    Jacobian for the chord iteration (:func:`_rotor_chord`; all zero: none yet), overwritten
+    with the exact R_r here.
+    """
+    f, D = _m3_ift(x, u, P, n_az, rotor, Jr, True)
     fx = np.ascontiguousarray(D[:, 0:N3])
     for j in range(N3):
         if _KINEMATIC_ONLY[j]:
@@ -448,38 +454,5 @@ def m3_fu_ws(x, u, P, n_az, rotor, Jr):
     ``rotor`` is the warm start of the quasi-static rotor, updated with the solution at (x, u);
     ``Jr`` the rotor Jacobian of the chord iteration, overwritten with the exact R_r.
     """
-    h = 1e-30
-    _rotor_chord(x, u, P, n_az, rotor, Jr, 1e-12, 20)
-    xf = np.zeros(N4, dtype=np.complex128)
-    uc = np.empty(4, dtype=np.complex128)
-    for i in range(N3):
-        xf[i] = x[i]
-    for i in range(6):
-        xf[_ROTOR_IDX[i]] = rotor[i]
-    for i in range(4):
-        uc[i] = u[i]
-    res = np.empty(6, dtype=np.complex128)
-    body = np.empty(N3, dtype=np.complex128)
-    Rr = np.empty((6, 6))
-    Br = np.empty((N3, 6))
-    Ru = np.empty((6, 4))
-    Bu = np.empty((N3, 4))
-    for j in range(6):
-        idx = _ROTOR_IDX[j]
-        xf[idx] = rotor[j] + 1j * h
-        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
-        xf[idx] = rotor[j]
-        for i in range(6):
-            Rr[i, j] = res[i].imag / h
-        for i in range(N3):
-            Br[i, j] = body[i].imag / h
-    for j in range(4):
-        uc[j] = u[j] + 1j * h
-        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
-        uc[j] = u[j]
-        for i in range(6):
-            Ru[i, j] = res[i].imag / h
-        for i in range(N3):
-            Bu[i, j] = body[i].imag / h
-    Jr[:, :] = Rr
-    return Bu - Br @ solve_or_nan(Rr, Ru)
+    f, D = _m3_ift(x, u, P, n_az, rotor, Jr, False)
+    return D

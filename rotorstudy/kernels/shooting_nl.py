@@ -112,6 +112,16 @@ def _rotor_jacobian(rotor):
 
 
 @njit
+def _segment_workspace(P, N):
+    """Scratch arrays of one segment's integration, with the warm starts of its first stage:
+    RK4 work (3, N), dU (4), recorded dU (1, 4), the rotor/Hessian workspace (WS_LEN)."""
+    du = np.empty(N_CONTROLS)
+    rotor = np.empty(WS_LEN)
+    _fresh(P, du, rotor)
+    return np.empty((3, N)), du, np.empty((1, N_CONTROLS)), rotor
+
+
+@njit
 def _fresh(P, du, rotor):
     """Warm starts at the start of a segment: dU = 0 and M3's rotor at its trim state."""
     orot = int(P[P_OFF_ROT])
@@ -128,9 +138,9 @@ def rhs(z, t, tg, P, out, du):
     """Augmented right-hand side at (z, t) with target change tg (12); dU written to du (4).
 
     Standalone: the control law starts from dU = 0 and M3's rotor from its trim state."""
-    rotor = np.empty(WS_LEN)
-    _fresh(P, du, rotor)
-    _stage(z, t, tg, P, out, du, rotor, np.empty((1, 1)), False)
+    work, du0, dus, rotor = _segment_workspace(P, z.shape[0])
+    _stage(z, t, tg, P, out, du0, rotor, np.empty((1, 1)), False)
+    du[:] = du0
 
 
 @njit
@@ -174,7 +184,7 @@ def _control_law(X, t, z, n, model, R, Ut, Pac, n_az, lco, du, ws, U):
         fu = _model_fu(X, U, t, Pac, model, n_az, rotor)
         _hu(fu, z, n, lco, R, du, hu)
         if have_old:
-            _broyden(B, step, hu, hu_old, lco, R)
+            _broyden(B, step, hu, hu_old)
         big = _quasi_newton_step(B, hu, step, lco, R)
         for c in range(N_CONTROLS):
             du[c] += step[c]
@@ -188,7 +198,7 @@ def _control_law(X, t, z, n, model, R, Ut, Pac, n_az, lco, du, ws, U):
             U[c] = Ut[c] + du[c]
         f, fx, fu = _model_jac(X, U, t, Pac, model, n_az, rotor)
         _hu(fu, z, n, lco, R, du, hu)
-        _broyden(B, step, hu, hu_old, lco, R)
+        _broyden(B, step, hu, hu_old)
         big = _quasi_newton_step(B, hu, step, lco, R)
         if big < 1e-11 * _size(du):
             done = True
@@ -218,7 +228,7 @@ def _size(du):
 
 
 @njit
-def _broyden(B, s, hu, hu_old, lco, R):
+def _broyden(B, s, hu, hu_old):
     """Broyden's update of the Hessian estimate B with the step s and the change of dH/du."""
     ss = 0.0
     for c in range(N_CONTROLS):
@@ -410,11 +420,7 @@ def segment_ends(Z, P, tgt, ends):
     N = Z.shape[1]
     for j in prange(ns):
         z = Z[j].copy()
-        work = np.empty((3, N))
-        du = np.empty(N_CONTROLS)
-        dus = np.empty((1, N_CONTROLS))
-        rotor = np.empty(WS_LEN)
-        _fresh(P, du, rotor)
+        work, du, dus, rotor = _segment_workspace(P, N)
         ok = _integrate(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, dus, False)
         if not ok:
             z[:] = np.nan
@@ -487,11 +493,8 @@ def segment_gauss_newton(Z, P, tgt, ends, G):
     N = Z.shape[1]
     for j in prange(ns):
         z = Z[j].copy()
-        work = np.empty((3, N))
-        du = np.empty(N_CONTROLS)
+        work, du, dus, rotor = _segment_workspace(P, N)
         Phi = np.empty((N, N))
-        rotor = np.empty(WS_LEN)
-        _fresh(P, du, rotor)
         ok = _integrate_gn(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, Phi)
         if not ok:
             z[:] = np.nan
@@ -509,16 +512,12 @@ def segment_fd(Z, P, tgt, steps, base, G):
     ni = int(P[P_NI])
     for j in prange(ns):
         z = np.empty(N)
-        work = np.empty((3, N))
-        du = np.empty(N_CONTROLS)
-        dus = np.empty((1, N_CONTROLS))
         for c in range(N):
             for a in range(N):
                 z[a] = Z[j, a]
             z[c] = Z[j, c] + steps[j, c]
             dz = z[c] - Z[j, c]
-            rotor = np.empty(WS_LEN)
-            _fresh(P, du, rotor)
+            work, du, dus, rotor = _segment_workspace(P, N)    # the same start for every column
             ok = _integrate(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, dus, False)
             for a in range(N):
                 G[j, a, c] = (z[a] - base[j, a]) / dz if ok else np.nan
@@ -532,11 +531,7 @@ def segment_trajectories(Z, P, tgt, traj, ctrl):
     N = Z.shape[1]
     for j in prange(ns):
         z = Z[j].copy()
-        work = np.empty((3, N))
-        du = np.empty(N_CONTROLS)
-        dus = np.empty((1, N_CONTROLS))
-        rotor = np.empty(WS_LEN)
-        _fresh(P, du, rotor)
+        work, du, dus, rotor = _segment_workspace(P, N)
         for i in range(ni):
             s = j * ni + i
             traj[s] = z
