@@ -60,16 +60,21 @@ class NonlinearTrackingProblem(TrackingProblem):
         Trim inflow and multiblade flap (lambda_0, lambda_1c, lambda_1s, beta_0, beta_1c,
         beta_1s): M3's quasi-static rotor is solved from it at every stage.
     n_azimuth : int
-        Azimuth samples per blade passage of M3's averages. Default 4: for this rotor (4 blades,
-        multiblade flap) the passage averages with 4 samples equal those with 8 or 16 to machine
-        precision (measured: trim controls within 2e-15 deg, f, f_x, f_u within 1e-14 relative,
-        hover and 60 kt), while 2 samples differ by 1e-10 and 1 by 1e-2; half the cost of 8.
+        Azimuth samples per blade passage of M3's averages. Default 2. Assumption: the
+        passage-averaged loads of this rotor (4 blades, multiblade flap) are band-limited, so a
+        few equally spaced samples integrate them. Measured against 8 samples, hover and 60 kt,
+        in trim and at random perturbed states (velocities +-3 m/s, rates +-0.3 rad/s, bank up
+        to 1 rad), relative to max(|reference|, 1): 3 samples agree within 1e-13 in f, f_x,
+        f_u; 2 samples within 8e-10 in trim and 9e-9 (f), 5e-8 (f_x), 9e-8 (f_u) at the most
+        perturbed state; 1 sample only within 6e-3 (tested, ``tests/test_models.py``). Every M3
+        evaluation costs n_azimuth M4 load evaluations, so 2 costs half of 4, for a model
+        difference far below the model's own accuracy and the shooting tolerance (1e-8).
     """
 
     kernels = _Kernels()
 
     def __init__(self, aircraft, model, A, B, x_trim, u_trim, state_names, maneuver, q=None,
-                 r=None, terminal=None, rotor_trim=None, n_azimuth=4):
+                 r=None, terminal=None, rotor_trim=None, n_azimuth=2):
         if model not in NONLINEAR_MODELS:
             raise ValueError(f"model: got {model!r}; allowed: {', '.join(NONLINEAR_MODELS)}")
         super().__init__(A, B, x_trim, u_trim, state_names, maneuver, q=q, r=r,

@@ -199,6 +199,38 @@ def test_m3_matches_m4_at_trim(bo105, trim_v60):
     np.testing.assert_allclose(rotor[3:6], trim_v60.x[IB0:IB0 + 3], atol=1e-8)
 
 
+
+@pytest.mark.parametrize("flight", ["hover", "v60"])
+def test_m3_passage_average_with_few_azimuths(bo105, flight, trim_hover, trim_v60):
+    """M3's blade-passage averages (the default of the problem: 2 azimuths) against 8 azimuths,
+    at trim and at perturbed states (body rates, large bank), relative to max(|reference|, 1).
+    3 azimuths integrate this rotor's loads to rounding; 2 within 1e-9 in trim and 1e-7 when
+    perturbed (measured up to 9e-8); 1 is a visibly different model (the comparison can fail)."""
+    from rotorstudy.kernels.models import m3_jacobians
+    from rotorstudy.ocp_nl import NonlinearTrackingProblem
+    import inspect
+
+    default = inspect.signature(NonlinearTrackingProblem).parameters["n_azimuth"].default
+    tr = trim_hover if flight == "hover" else trim_v60
+    P = bo105.params
+    rng = np.random.default_rng(3)
+    rot0 = np.concatenate([tr.x[12:15], tr.x[18:21]])
+    for case in range(3):
+        x, u = tr.x[:12].copy(), tr.u.copy()
+        if case:
+            x[:6] += rng.normal(0.0, [3.0, 3.0, 3.0, 0.3, 0.3, 0.3])
+            x[6] += 0.5 * case
+            u += rng.normal(0.0, 0.03, 4)
+        ref = m3_jacobians(x, u, P, 8, rot0.copy())
+
+        def err(n_az):
+            got = m3_jacobians(x, u, P, n_az, rot0.copy())
+            return max(np.max(abs(a - b)) / max(np.max(abs(b)), 1.0) for a, b in zip(got, ref))
+
+        assert err(3) < 1e-12
+        assert err(default) < (1e-8 if case == 0 else 1e-6)
+        assert err(1) > 1e-5
+
 def test_jit_and_python_paths_agree(bo105, tmp_path):
     """The kernels give the same numbers jitted and as plain Python (NUMBA_DISABLE_JIT=1)."""
     code = (
