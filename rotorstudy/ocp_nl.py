@@ -25,7 +25,7 @@ NONLINEAR_MODELS = ("M3", "M4")
 class _Kernels:
     """The segment kernels the shooting solver calls, for the nonlinear models."""
 
-    variational = "gauss_newton"
+    variational = ("gauss_newton", "exact")
 
     @staticmethod
     def segment_ends(Z, P, tgt, ends):
@@ -40,8 +40,9 @@ class _Kernels:
         kn.segment_trajectories(Z, P, tgt, traj, ctrl)
 
     @staticmethod
-    def segment_variational(Z, P, tgt, ends, G):
-        kn.segment_gauss_newton(Z, P, tgt, ends, G)
+    def segment_variational(Z, P, tgt, ends, G, method="gauss_newton"):
+        kn.segment_variational(Z, P, tgt, ends, G,
+                               kn.EXACT if method == "exact" else kn.GAUSS_NEWTON)
 
 
 class NonlinearTrackingProblem(TrackingProblem):

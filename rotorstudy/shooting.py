@@ -87,10 +87,14 @@ STATUS = {
 }
 CONVERGED, TOO_MANY_ITERATIONS, DIVERGED, SINGULAR, BLEW_UP = range(5)
 JACOBIANS = ("exact", "gauss_newton", "fd")
-#: fd_fallback: fresh Gauss-Newton blocks count as stalled when the damping factor falls below
-#: GN_STALL_DAMPING while the residual is below GN_STALL_RESIDUAL times the initial one
+#: fallback: near the solution (residual below GN_STALL_RESIDUAL times the initial one) the
+#: Gauss-Newton blocks count as stalled when the damping factor on fresh blocks falls below
+#: GN_STALL_DAMPING, or when two iterations together reduced the residual by less than
+#: GN_SLOW_FACTOR (linear convergence too slow to be worth its cheaper iterations)
 GN_STALL_DAMPING = 1e-2
 GN_STALL_RESIDUAL = 1e-3
+GN_SLOW_FACTOR = 2.0
+FALLBACKS = (None, "exact", "fd")
 
 #: relative floor of the component scales, within their group (states, cost, costates)
 REL_SCALE_FLOOR = 1e-3
@@ -128,7 +132,7 @@ def segment_ends(Z, P, tgt, ends):
     ks.segments(ks.MODE_ENDS, Z, P, tgt, _E2, _E2, ends, _E3, _E2, _E2)
 
 
-def segment_variational(Z, P, tgt, ends, G):
+def segment_variational(Z, P, tgt, ends, G, method="exact"):
     """End states and exact blocks G_j of every segment (one parallel kernel call)."""
     ks.segments(ks.MODE_VARIATIONAL, Z, P, tgt, _E2, _E2, ends, G, _E2, _E2)
 
@@ -147,12 +151,12 @@ class LinearKernels:
     """The segment kernels of the linear models (M1, M2), as the solver calls them.
 
     A problem may bring its own set as a ``kernels`` attribute with the same four functions and
-    ``variational``: which block mode ``segment_variational`` computes (``"exact"``,
-    ``"gauss_newton"``; None if it does not exist); the solver uses ``problem.kernels`` when
-    present, this set otherwise.
+    ``variational``: the block modes (``"exact"``, ``"gauss_newton"``) that
+    ``segment_variational(..., method)`` computes, the first the default (empty if none); the
+    solver uses ``problem.kernels`` when present, this set otherwise.
     """
 
-    variational = "exact"
+    variational = ("exact",)
     segment_ends = staticmethod(segment_ends)
     segment_variational = staticmethod(segment_variational)
     segment_fd = staticmethod(segment_fd)
@@ -280,19 +284,19 @@ class MultipleShooting:
     permc_spec : str, optional
         SuperLU column ordering (default ``"NATURAL"``: with the almost-block-diagonal row order
         this keeps all fill inside the band).
-    fd_fallback : bool, optional
-        With ``jacobian="gauss_newton"``: when the damping factor on fresh Gauss-Newton blocks
-        falls below ``GN_STALL_DAMPING`` with the residual below ``GN_STALL_RESIDUAL`` times the
-        initial one, or below ``damping_min`` anywhere (their direction no longer descends,
-        typically where the costate-weighted second derivatives matter), continue with
-        forward-difference blocks (Newton proper) from the current iterate. The
-        result's ``jacobian`` then reads ``"gauss_newton+fd"`` and ``extras["switched_to_fd_at"]``
-        gives the iteration.
+    fallback : {None, 'exact', 'fd'}, optional
+        With ``jacobian="gauss_newton"``: when Gauss-Newton stalls (near the solution, residual
+        below ``GN_STALL_RESIDUAL`` times the initial one: the damping factor on fresh blocks
+        falls below ``GN_STALL_DAMPING``, or two iterations reduce the residual less than
+        ``GN_SLOW_FACTOR``; anywhere: the damping falls below ``damping_min``), continue with
+        these blocks (Newton proper) from the current iterate. The result's ``jacobian`` then
+        reads ``"gauss_newton+exact"`` (or ``+fd``) and ``extras["switched_at"]`` gives the
+        iteration.
     """
 
     def __init__(self, problem, ns, ni, jacobian="exact", tol=1e-8, max_iterations=30, reuse=0,
                  broyden=False, damping_initial=1.0, damping_min=1e-4, threads=None,
-                 permc_spec="NATURAL", fd_fallback=False):
+                 permc_spec="NATURAL", fallback=None):
         if int(ns) < 1 or int(ni) < 1:
             raise ValueError(f"ns and ni must be >= 1, got {ns}, {ni}")
         if jacobian not in JACOBIANS:
@@ -303,11 +307,13 @@ class MultipleShooting:
             raise ValueError("need tol > 0, max_iterations >= 1, reuse >= 0")
         if broyden and reuse < 1:
             raise ValueError("broyden updates need reuse >= 1")
-        self.fd_fallback = bool(fd_fallback)
+        if fallback not in FALLBACKS:
+            raise ValueError(f"fallback: got {fallback!r}; allowed: {FALLBACKS}")
+        self.fallback = fallback
         self.switched_at = None
         self.problem = problem
         self.kernels = getattr(problem, "kernels", LinearKernels)
-        offered = tuple(m for m in (self.kernels.variational, "fd") if m)
+        offered = tuple(self.kernels.variational) + ("fd",)
         if jacobian not in offered:
             raise ValueError(f"jacobian: got {jacobian!r}; this problem offers "
                              f"{', '.join(offered)}")
@@ -475,7 +481,7 @@ class MultipleShooting:
         calls = self.calls_per_integration
         if method != "fd":
             ends = np.empty((self.ns, self.N))
-            self.kernels.segment_variational(Z, self.P, self.tgt, ends, G)
+            self.kernels.segment_variational(Z, self.P, self.tgt, ends, G, method)
             return G, ends, calls, calls
         nfev = 0
         if ends is None:
@@ -516,8 +522,8 @@ class MultipleShooting:
         tgt = np.ascontiguousarray(self.tgt[:3])
         P = self.problem.kernel_params(self.h, 1)
         k.segment_ends(Z, P, tgt, ends)
-        if k.variational:
-            k.segment_variational(Z, P, tgt, ends, G)
+        for method in k.variational:
+            k.segment_variational(Z, P, tgt, ends, G, method)
         k.segment_fd(Z, P, tgt, np.full((2, self.N), 1e-6), ends, G)
         k.segment_trajectories(Z, P, tgt, np.empty((1, self.N)), np.empty((1, 4)))
         _WARM.add(key)
@@ -645,7 +651,7 @@ class MultipleShooting:
             # damping loop (restricted natural monotonicity test)
             accepted = None
             blown = False
-            on_gn = self.fd_fallback and self.jacobian == "gauss_newton"
+            on_gn = self.fallback is not None and self.jacobian == "gauss_newton"
             # Gauss-Newton counts as stalled below GN_STALL_DAMPING once the residual is small
             # (near the solution, where a short step means its direction is off), else only
             # where the solve would be declared diverged
@@ -685,11 +691,10 @@ class MultipleShooting:
                     k -= 1
                     continue
                 if on_gn and not blown:
-                    # Gauss-Newton directions no longer descend: Newton with FD blocks from here
+                    # Gauss-Newton directions no longer descend: Newton proper from here
                     log.info("it %3d  Gauss-Newton blocks stalled (damping %.1e): switching to "
-                             "finite-difference blocks", k, alpha)
-                    self.jacobian = "fd"
-                    self.switched_at = k
+                             "%s blocks", k, alpha, self.fallback)
+                    self._switch(k)
                     force_rebuild = True
                     alpha = 1.0
                     prev = None
@@ -715,6 +720,12 @@ class MultipleShooting:
                 break
             if not rebuilt and theta > 0.5:
                 force_rebuild = True            # slow contraction on kept blocks
+            if on_gn and near and len(hist_res) >= 2 and \
+                    np.max(np.abs(F)) * GN_SLOW_FACTOR > hist_res[-2]:
+                log.info("it %3d  Gauss-Newton converges slowly (residual %.2e two iterations "
+                         "ago): switching to %s blocks", k, hist_res[-2], self.fallback)
+                self._switch(k + 1)
+                force_rebuild = True
             self._record(hist_res, hist_step, hist_damp, hist_rebuilt, times, F, norm_dz, alpha,
                          rebuilt, t_it, k, t_start)
 
@@ -770,9 +781,15 @@ class MultipleShooting:
             nfev=int(nfev), njev=int(njev), calls_per_iteration=float(cpi),
             call_ratio=float(cpi / self.calls_per_integration),
             max_jump=max_jump, max_boundary=max_bc, ns=self.ns, ni=self.ni,
-            jacobian=("gauss_newton+fd" if self.switched_at is not None else self.jacobian),
+            jacobian=(f"gauss_newton+{self.jacobian}" if self.switched_at is not None
+                      else self.jacobian),
             failed_iteration=failed_at,
-            extras={} if self.switched_at is None else {"switched_to_fd_at": self.switched_at})
+            extras={} if self.switched_at is None else {"switched_at": self.switched_at})
+
+    def _switch(self, k):
+        """Continue with the fallback blocks from iteration k on."""
+        self.jacobian = self.fallback
+        self.switched_at = k
 
 
 def _rms(v, scale):

@@ -46,6 +46,10 @@ _INVERSE_UNITS = {"m s-1": "s2 m-1", "rad s-1": "s2 rad-1", "rad": "s rad-1", "m
                   "1": "s"}
 
 
+def _fallback(value):
+    return None if value == "none" else value
+
+
 def solver_options(config):
     """Keyword arguments of :class:`rotorstudy.shooting.MultipleShooting` from ``solve``.
 
@@ -64,10 +68,12 @@ def solver_options(config):
         "tol": float(sc.get("tolerance", 1e-8)),
         "max_iterations": int(sc.get("max_iterations", 30)),
         "jacobian": sc.get("jacobian", "exact"),
-        "nonlinear_jacobian": sc.get("nonlinear_jacobian", "gauss_newton"),
+        "nonlinear_jacobian": (dict(sc["nonlinear_jacobian"])
+                               if isinstance(sc.get("nonlinear_jacobian"), dict)
+                               else sc.get("nonlinear_jacobian", "gauss_newton")),
         "nonlinear_reuse": int(sc.get("nonlinear_reuse", sc.get("reuse", 0))),
         "nonlinear_broyden": bool(sc.get("nonlinear_broyden", sc.get("broyden", False))),
-        "nonlinear_fd_fallback": bool(sc.get("nonlinear_fd_fallback", True)),
+        "nonlinear_fallback": _fallback(sc.get("nonlinear_fallback", "exact")),
         "reuse": int(sc.get("reuse", 0)),
         "broyden": bool(sc.get("broyden", False)),
         "damping_initial": float(damping.get("initial", 1.0)),
@@ -195,14 +201,18 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
                                  threads, trim_ds, steps)
     options = solver_options(config)
     nonlinear = {k: options.pop("nonlinear_" + k)
-                 for k in ("jacobian", "reuse", "broyden", "fd_fallback")}
+                 for k in ("jacobian", "reuse", "broyden", "fallback")}
     if model in LINEAR_MODELS:
         A, B, x_trim, u_trim, names = load_linear_model(linear_ds, model)
         prob = problem_from_config(config, maneuver_name, A, B, x_trim, u_trim, names)
     elif model in NONLINEAR_BASE:
         prob = nonlinear_problem(config, maneuver_name, model, linear_ds)
-        # the nonlinear models' blocks: Gauss-Newton variational equations (default) or forward
-        # differences; exact blocks would need the model's second derivatives (not offered)
+        # the nonlinear models' blocks: Gauss-Newton variational equations (default), exact ones
+        # (with the model's second derivatives) or forward differences; one for both models or
+        # one per model
+        jac = nonlinear["jacobian"]
+        if isinstance(jac, dict):
+            nonlinear["jacobian"] = jac.get(model, "gauss_newton")
         options.update(nonlinear)
     else:
         raise ValueError(f"model: got {model!r}; allowed: M1, M2, M3, M4")
@@ -416,7 +426,7 @@ def _dataset(prob, solver, res, model, maneuver_name, start_label):
         max_hamiltonian_gradient=float(np.nanmax(np.abs(hu))) if np.isfinite(hu).any()
         else float("nan"),
         failed_iteration=-1 if res.failed_iteration is None else int(res.failed_iteration),
-        switched_to_fd_at=int(res.extras.get("switched_to_fd_at", -1)),
+        switched_at=int(res.extras.get("switched_at", -1)),
         terminal=" ".join(prob.terminal),
         t_final=float(prob.t_final), step_size=float(solver.h),
         control_limits=int(prob.clip),

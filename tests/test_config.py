@@ -110,6 +110,13 @@ INVALID = [
     ("periodic_steps 3", _set("trim", "periodic_steps", value=3), "trim.periodic_steps", ">= 4"),
     ("missing periodic_steps", _delete("trim", "periodic_steps"), "trim.periodic_steps",
      "missing"),
+    ("nonlinear_jacobian unknown", _set("solve", "nonlinear_jacobian", value="newton"),
+     "solve.nonlinear_jacobian", "gauss_newton"),
+    ("nonlinear_jacobian per model unknown model",
+     _set("solve", "nonlinear_jacobian", value={"M5": "exact"}), "solve.nonlinear_jacobian",
+     "M5"),
+    ("nonlinear_fallback unknown", _set("solve", "nonlinear_fallback", value="broyden"),
+     "solve.nonlinear_fallback", "exact"),
 ]
 
 

@@ -131,6 +131,67 @@ def test_gauss_newton_blocks_are_exact_where_the_dropped_terms_vanish(cfg, hover
     assert np.abs(Gw - Gf).max() > 1e-2 * np.abs(Gf).max()
 
 
+@pytest.fixture(scope="module")
+def v60_slalom(cfg):
+    """A short slalom at 60 kt (1 m over 1 s) and its M2 solution. Away from hover: there the
+    wake-skew angle depends on the in-plane advance ratio mu = |v| (a cone at mu = 0), so
+    second derivatives of the model are ill-defined (measured: exact blocks off by 7e-4)."""
+    from rotorstudy import linearize, trim
+    from rotorstudy.config import trim_slice
+
+    c = copy.deepcopy(cfg)
+    c["maneuvers"]["short_slalom"] = {"type": "slalom", "amplitude": 1.0, "t_entry": 0.1,
+                                      "t_finish": 1.1, "t_final": 1.2, "start": "v60"}
+    tds = trim.run(trim_slice(c, "v60"), "v60")
+    lin = linearize.run(dict(c, linearize={"n_azimuth": 16, "floquet_steps": 32}), "v60", tds)
+    m2 = solve.run(c, "short_slalom", "M2", NS, NI, lin)
+    assert m2.attrs["converged"] == 1
+    return c, lin, m2
+
+
+@pytest.mark.parametrize("model,tol", [("M4", 1e-5), ("M3", 1e-4)])
+def test_exact_blocks_match_central_differences_with_costates_on(v60_slalom, model, tol):
+    """With the tracking weights and the costates of a warm start on, the exact blocks (second
+    derivatives of lambda^T f included) equal central differences of the segment map (measured:
+    1.5e-6 for M4; 3e-5 for M3, the differences' own noise from its rotor solve); the
+    Gauss-Newton blocks at the same point are off by 0.17-0.5 (the test can fail)."""
+    from rotorstudy.kernels import shooting_nl as kn
+    from rotorstudy.shooting import MultipleShooting
+
+    c, lin, m2 = v60_slalom
+    prob = solve.nonlinear_problem(c, "short_slalom", model, lin)
+    ex = MultipleShooting(prob, NS, NI, jacobian="exact")
+    Z = solve.warm_start_nodes(prob, m2, ex.t_nodes)
+    G, ends, _, _ = ex.blocks(Z)
+    Ggn, ends_gn, _, _ = ex.blocks(Z, method="gauss_newton")
+    np.testing.assert_array_equal(ends, ends_gn)     # the same integration in both modes
+    steps = 0.1 * ex._fd_steps(Z)
+    Gp, Gm = np.empty_like(G), np.empty_like(G)
+    kn.segment_fd(Z, ex.P, ex.tgt, steps, ends, Gp)
+    kn.segment_fd(Z, ex.P, ex.tgt, -steps, ends, Gm)
+    Gc = 0.5 * (Gp + Gm)
+    scale = np.abs(Gc).max()
+    assert np.abs(G - Gc).max() < tol * scale
+    assert np.abs(Ggn - Gc).max() > 1e-2 * scale
+
+
+def test_exact_blocks_converge_fast_to_the_gauss_newton_solution(v60_slalom):
+    """Exact blocks: Newton proper, so fewer iterations than Gauss-Newton, to the same point."""
+    from rotorstudy.shooting import MultipleShooting
+
+    c, lin, m2 = v60_slalom
+    prob = solve.nonlinear_problem(c, "short_slalom", "M4", lin)
+    out = {}
+    for method in ("exact", "gauss_newton"):
+        ms = MultipleShooting(prob, NS, NI, jacobian=method, max_iterations=30)
+        out[method] = ms.solve(solve.warm_start_nodes(prob, m2, ms.t_nodes))
+        assert out[method].success, out[method].message
+    ex, gn = out["exact"], out["gauss_newton"]
+    assert ex.nit <= 5 and ex.nit < gn.nit
+    assert ex.cost == pytest.approx(gn.cost, rel=1e-9)
+    assert np.abs(ex.u - gn.u).max() < 1e-7
+
+
 def test_gauss_newton_and_fd_blocks_reach_the_same_solution(cfg, hover_linear, m2, m4):
     """The residual is exact in both modes: the fixed point is the same to the tolerance."""
     prob, gn, fd, Z0 = _nl_problem(cfg, hover_linear, m2)

@@ -29,15 +29,22 @@ integration depends on its start node only: finite-difference columns and repeat
 deterministic.
 
 Segment Jacobians: forward differences of the segment integration (``segment_fd``, the paper's
-way), or the Gauss-Newton variational equations (``segment_gauss_newton``): RK4's variational
-equations with the Jacobian of the augmented right-hand side *without* the costate-weighted
-second derivatives of the model, (lambda^T f)_xx and (lambda^T f)_xu, and with f_u held fixed
-in the control law (dU = -(lambda_CO R)^-1 f_u^T lambda_x differentiated as if f_u were
-constant). This is the Gauss-Newton Hessian of SQP: the Newton matrix is approximate, the
-residual exact, so the iteration converges linearly (measured: residual down 5-7x per
-iteration) to the exact solution. Where the dropped terms vanish (lambda = 0 along the segment)
-the blocks equal the exact derivative of the discrete segment map (tested). Exact blocks would
-need the second derivatives of the model.
+way), or RK4's variational equations (``segment_variational``) in one of two modes:
+
+- Gauss-Newton: the Jacobian of the augmented right-hand side *without* the costate-weighted
+  second derivatives of the model, (lambda^T f)_xx, (lambda^T f)_xu and (lambda^T f)_uu, so
+  that the control law's sensitivity is that of dU = -(lambda_CO R)^-1 f_u^T lambda_x with f_u
+  held fixed. This is the Gauss-Newton Hessian of SQP: the Newton matrix is approximate, the
+  residual exact, so the iteration converges linearly (measured: residual down 5-7x per
+  iteration on the bob-up, much less on the slalom) to the exact solution. Where the dropped
+  terms vanish (lambda = 0 along the segment) the blocks equal the exact derivative of the
+  discrete segment map (tested).
+- Exact: with those second derivatives, by forward differences (relative step FD2_STEP) of the
+  exact complex-step first derivatives, at every RK4 stage; the control law's sensitivity from
+  the implicit-function theorem on dH/du = 0 with H_uu = (lambda^T f)_uu + lambda_CO R. The
+  blocks are the derivative of the discrete segment map to the differences' error (tested
+  against central differences of the segment map), so Newton converges quadratically. A stage
+  costs n + 4 more model Jacobian evaluations than a Gauss-Newton stage.
 
 One flat problem array ``P`` (named offsets below) carries everything, the aircraft parameter
 array included, so the segment kernels have the signatures of the linear ones. Everything runs
@@ -48,7 +55,8 @@ import numpy as np
 from numba import prange
 
 from .jit import jit, njit
-from .models import m3_fu_ws, m3_jacobians_ws, m4_fu, m4_jacobians, solve_or_nan
+from .models import _KINEMATIC_ONLY, m3_fu_ws, m3_jacobians_ws, m4_fu, m4_jacobians, solve_or_nan
+from .rigidbody import kinematics
 
 P_N = 0          # number of model states n (12 or 21)
 P_MODEL = 1      # 3 or 4
@@ -139,7 +147,7 @@ def rhs(z, t, tg, P, out, du):
 
     Standalone: the control law starts from dU = 0 and M3's rotor from its trim state."""
     work, du0, dus, rotor = _segment_workspace(P, z.shape[0])
-    _stage(z, t, tg, P, out, du0, rotor, np.empty((1, 1)), False)
+    _stage(z, t, tg, P, out, du0, rotor, np.empty((1, 1)), 0)
     du[:] = du0
 
 
@@ -264,10 +272,11 @@ def _quasi_newton_step(B, hu, step, lco, R):
 
 
 @njit
-def _stage(z, t, tg, P, out, du, rotor, Jg, want_jacobian):
-    """Augmented right-hand side (out, N) and dU (du, 4) at (z, t); with ``want_jacobian`` also
-    its Gauss-Newton Jacobian Jg (N, N) = d out / d z without the lambda-weighted second
-    derivatives of the model (module docstring).
+def _stage(z, t, tg, P, out, du, rotor, Jg, mode):
+    """Augmented right-hand side (out, N) and dU (du, 4) at (z, t); with ``mode`` 1 also its
+    Gauss-Newton Jacobian Jg (N, N) = d out / d z without the lambda-weighted second derivatives
+    of the model (module docstring), with ``mode`` 2 the exact one (those second derivatives by
+    forward differences of exact first derivatives, :func:`_lagrangian_hessian`).
 
     ``du`` and ``rotor`` (the workspace of WS_LEN: M3's rotor state and rotor Jacobian, the
     control law's Hessian estimate) enter as the warm starts of the control law and of M3's
@@ -315,49 +324,61 @@ def _stage(z, t, tg, P, out, du, rotor, Jg, want_jacobian):
     for i in (I_Q, I_R, I_PHI, I_TH):
         out[n + 1 + i] -= w5 * g5[i]
     out[2 * n + 1] = 0.0
-    if not want_jacobian:
+    if mode == 0:
         return
     N = 2 * n + 2
+    # Partial derivatives at fixed dU (Jd, N x N) and with respect to dU (Ju, N x 4); the control
+    # law's sensitivity dU_z (4 x N) from dH/du = 0:  A dU_z = -[Phi_ux, 0, f_u^T, R dU] with
+    # A = H_uu = Phi_uu + lco R. Then Jg = Jd + Ju dU_z. Gauss-Newton (mode 1): Phi = 0, so
+    # A = lco R and dU_z = -(lco R)^-1 [0, 0, f_u^T, R dU] (f_u held fixed); exact (mode 2):
+    # Phi = the second derivatives of lambda^T f (:func:`_lagrangian_hessian`).
+    Jd = Jg
     for a in range(N):
         for b in range(N):
-            Jg[a, b] = 0.0
-    # du = -R^-1 f_u^T lambda / lco with f_u held fixed (Gauss-Newton):
-    #   d du_c / d lambda_k = -f_u[k, c] / (lco R_c),   d du_c / d lco = -du_c / lco
+            Jd[a, b] = 0.0
+    Ju = np.zeros((N, N_CONTROLS))
+    A = np.zeros((N_CONTROLS, N_CONTROLS))
+    rhs_u = np.zeros((N_CONTROLS, N))
+    if mode == 2:
+        W = _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu)
+        for i in range(n):
+            for m in range(n):
+                Jd[n + 1 + i, m] = -W[i, m]                  # -(lambda^T f)_xx
+            for c in range(N_CONTROLS):
+                Ju[n + 1 + i, c] = -W[i, n + c]              # -(lambda^T f)_xu
+                rhs_u[c, i] = W[n + c, i]                    # (lambda^T f)_ux
+        for a in range(N_CONTROLS):
+            for b in range(N_CONTROLS):
+                A[a, b] = W[n + a, n + b]
+    for c in range(N_CONTROLS):
+        A[c, c] += lco * R[c]
+        rhs_u[c, 2 * n + 1] = R[c] * du[c]
+        Ju[n, c] = R[c] * du[c]                              # d(1/2 dU^T R dU)/d dU
+        for k in range(n):
+            rhs_u[c, n + 1 + k] = fu[k, c]
     for i in range(n):
         for m in range(n):
-            Jg[i, m] = fx[i, m]                              # dx'/dx
-            Jg[n + 1 + m, n + 1 + i] = -fx[i, m]             # dlambda'/dlambda = -f_x^T
-        for k in range(n):
-            s = 0.0
-            for c in range(N_CONTROLS):
-                s += fu[i, c] * fu[k, c] / R[c]
-            Jg[i, n + 1 + k] = -s / lco                      # dx'/dlambda
-        s = 0.0
+            Jd[i, m] = fx[i, m]                              # dx'/dx
+            Jd[n + 1 + m, n + 1 + i] = -fx[i, m]             # dlambda'/dlambda = -f_x^T
         for c in range(N_CONTROLS):
-            s += fu[i, c] * du[c]
-        Jg[i, 2 * n + 1] = -s / lco                          # dx'/dlco
-    # cost row: d(1/2 e^T Q e)/dx = (D^T Q e)^T, d(1/2 du^T R du) through du
+            Ju[i, c] = fu[i, c]                              # dx'/d dU
+    duz = solve_or_nan(A, -rhs_u)
+    # cost row: d(1/2 e^T Q e)/dx = (D^T Q e)^T
     for k in range(N_REDUCED):
         if k != 5:
-            Jg[n, k] += Q[k] * e[k]
+            Jd[n, k] += Q[k] * e[k]
     for i in (I_Q, I_R, I_PHI, I_TH):
-        Jg[n, i] += Q[5] * e[5] * g5[i]
-    s = 0.0
-    for c in range(N_CONTROLS):
-        s += R[c] * du[c] * du[c]
-        for k in range(n):
-            Jg[n, n + 1 + k] -= du[c] * fu[k, c] / lco
-    Jg[n, 2 * n + 1] = -s / lco
+        Jd[n, i] += Q[5] * e[5] * g5[i]
     # costate rows: -lco (D^T Q D + Q_5 e_5 Hess psi_dot) and -D^T Q e for lco
     for k in range(N_REDUCED):
         if k != 5:
-            Jg[n + 1 + k, k] -= lco * Q[k]
-            Jg[n + 1 + k, 2 * n + 1] -= Q[k] * e[k]
+            Jd[n + 1 + k, k] -= lco * Q[k]
+            Jd[n + 1 + k, 2 * n + 1] -= Q[k] * e[k]
     idx = (I_Q, I_R, I_PHI, I_TH)
     for a in idx:
-        Jg[n + 1 + a, 2 * n + 1] -= Q[5] * e[5] * g5[a]
+        Jd[n + 1 + a, 2 * n + 1] -= Q[5] * e[5] * g5[a]
         for b in idx:
-            Jg[n + 1 + a, b] -= lco * Q[5] * g5[a] * g5[b]
+            Jd[n + 1 + a, b] -= lco * Q[5] * g5[a] * g5[b]
     # Hessian of psi_dot over (q, r, phi, theta)
     hqp, hqt = cf / ct, sf / ct * tt
     hrp, hrt = -sf / ct, cf / ct * tt
@@ -373,7 +394,107 @@ def _stage(z, t, tg, P, out, du, rotor, Jg, want_jacobian):
     H[3, 3] = htt
     for a in range(4):
         for b in range(4):
-            Jg[n + 1 + idx[a], idx[b]] -= w5 * H[a, b]
+            Jd[n + 1 + idx[a], idx[b]] -= w5 * H[a, b]
+    Jg += Ju @ duz
+
+
+#: relative forward-difference step of the second derivatives in the exact blocks: truncation
+#: error ~ step relative, rounding and M3's rotor-solve noise (scaled residual 1e-12) ~ 1e-12 /
+#: step; either way far below what Newton's quadratic convergence needs
+FD2_STEP = 1e-6
+
+
+@njit
+def _phi_gradient(fx, fu, z, n, g):
+    """g = [f_x^T lambda_x; f_u^T lambda_x] (n + 4), the gradient of lambda^T f."""
+    for j in range(n):
+        s = 0.0
+        for i in range(n):
+            s += fx[i, j] * z[n + 1 + i]
+        g[j] = s
+    for c in range(N_CONTROLS):
+        s = 0.0
+        for i in range(n):
+            s += fu[i, c] * z[n + 1 + i]
+        g[n + c] = s
+
+
+@njit
+def _kinematic_gradient(X, z, n, g):
+    """Gradient over the 12 body states of lambda^T (kinematic rows 6-11), by complex step."""
+    h = 1e-30
+    xc = np.empty(N_REDUCED, dtype=np.complex128)
+    out = np.zeros(N_REDUCED, dtype=np.complex128)
+    for i in range(N_REDUCED):
+        xc[i] = X[i]
+    for j in range(N_REDUCED):
+        xc[j] = X[j] + 1j * h
+        kinematics(xc, out)
+        xc[j] = X[j]
+        s = 0.0
+        for i in range(6, N_REDUCED):
+            s += out[i].imag / h * z[n + 1 + i]
+        g[j] = s
+
+
+@njit
+def _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, ws, fx, fu):
+    """Second derivatives W (n + 4, n + 4) of phi = lambda_x^T f(X, U) over (X, U).
+
+    Forward differences of phi's exact (complex-step) gradient, one direction at a time: a
+    state direction costs one f_x, f_u evaluation, a control direction one f_u (its f_x part
+    comes from symmetry). The kinematics-only states (psi, x, y, h) enter through the
+    kinematic rows alone, so their columns are differences of the kinematic gradient (zero
+    except for psi). Symmetrised. M3's rotor warm start is copied, so these evaluations do not
+    change the integration's own warm starts.
+    """
+    m = n + N_CONTROLS
+    W = np.zeros((m, m))
+    g0 = np.empty(m)
+    g1 = np.empty(m)
+    _phi_gradient(fx, fu, z, n, g0)
+    k0 = np.empty(N_REDUCED)
+    k1 = np.empty(N_REDUCED)
+    _kinematic_gradient(X, z, n, k0)
+    wsc = np.empty(ws.shape[0])
+    Xp = X.copy()
+    for j in range(n):
+        d = FD2_STEP * max(1.0, abs(X[j]))
+        Xp[j] = X[j] + d
+        d = Xp[j] - X[j]
+        if _KINEMATIC_ONLY[j]:
+            if j == 8:                              # psi: in the position rates only
+                _kinematic_gradient(Xp, z, n, k1)
+                for i in range(N_REDUCED):
+                    W[i, j] = (k1[i] - k0[i]) / d
+        else:
+            wsc[:] = ws
+            f1, fx1, fu1 = _model_jac(Xp, U, t, Pac, model, n_az, wsc)
+            _phi_gradient(fx1, fu1, z, n, g1)
+            for i in range(m):
+                W[i, j] = (g1[i] - g0[i]) / d
+        Xp[j] = X[j]
+    Up = U.copy()
+    for c in range(N_CONTROLS):
+        d = FD2_STEP * max(1.0, abs(U[c]))
+        Up[c] = U[c] + d
+        d = Up[c] - U[c]
+        wsc[:] = ws
+        fu1 = _model_fu(X, Up, t, Pac, model, n_az, wsc)
+        for a in range(N_CONTROLS):
+            s = 0.0
+            for i in range(n):
+                s += fu1[i, a] * z[n + 1 + i]
+            W[n + a, n + c] = (s - g0[n + a]) / d
+        for j in range(n):
+            W[j, n + c] = W[n + c, j]                # (lambda^T f)_xu = (lambda^T f)_ux^T
+        Up[c] = U[c]
+    for a in range(m):
+        for b in range(a + 1, m):
+            v = 0.5 * (W[a, b] + W[b, a])
+            W[a, b] = v
+            W[b, a] = v
+    return W
 
 
 @njit
@@ -387,22 +508,22 @@ def _integrate(z, first_step, ni, h, tgt, P, work, du, rotor, dus, record):
     for i in range(ni):
         s = first_step + i
         t0 = s * h
-        _stage(z, t0, tgt[2 * s], P, kz, du, rotor, Jg, False)
+        _stage(z, t0, tgt[2 * s], P, kz, du, rotor, Jg, 0)
         if record:
             for c in range(N_CONTROLS):
                 dus[i, c] = du[c]
         for c in range(N):
             acc[c] = kz[c]
             zs[c] = z[c] + 0.5 * h * kz[c]
-        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, False)
+        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, 0)
         for c in range(N):
             acc[c] += 2.0 * kz[c]
             zs[c] = z[c] + 0.5 * h * kz[c]
-        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, False)
+        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, 0)
         for c in range(N):
             acc[c] += 2.0 * kz[c]
             zs[c] = z[c] + h * kz[c]
-        _stage(zs, t0 + h, tgt[2 * s + 2], P, kz, du, rotor, Jg, False)
+        _stage(zs, t0 + h, tgt[2 * s + 2], P, kz, du, rotor, Jg, 0)
         total = 0.0
         for c in range(N):
             z[c] += (h / 6.0) * (acc[c] + kz[c])
@@ -428,10 +549,10 @@ def segment_ends(Z, P, tgt, ends):
 
 
 @njit
-def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi):
-    """RK4 over ni steps with the Gauss-Newton variational equations: z in place, Phi (N, N)
-    from the identity to the RK4 map's derivative with the dropped terms left out. Returns
-    False if the state became non-finite."""
+def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi, mode):
+    """RK4 over ni steps with the variational equations of block ``mode`` (:func:`_stage`): z in
+    place, Phi (N, N) from the identity to the RK4 map's derivative (with the Gauss-Newton mode's
+    dropped terms left out). Returns False if the state became non-finite."""
     N = z.shape[0]
     kz, zs, acc = work[0], work[1], work[2]
     Jg = np.empty((N, N))
@@ -454,7 +575,7 @@ def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi):
                 ts, k2 = t0 + h, 2 * s + 2
             else:
                 ts, k2 = t0 + 0.5 * h, 2 * s + 1
-            _stage(zs, ts, tgt[k2], P, kz, du, rotor, Jg, True)
+            _stage(zs, ts, tgt[k2], P, kz, du, rotor, Jg, mode)
             K = Jg @ Ps
             w = 1.0 if stage == 0 or stage == 3 else 2.0
             c = 0.5 * h if stage < 2 else h
@@ -483,11 +604,15 @@ def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi):
     return True
 
 
+#: block modes of :func:`segment_variational`
+GAUSS_NEWTON, EXACT = 1, 2
+
+
 @jit(parallel=True)
-def segment_gauss_newton(Z, P, tgt, ends, G):
-    """End states and Gauss-Newton segment Jacobians G_j (NS, N, N) in one pass: the exact
-    variational equations of RK4 except for the lambda-weighted second derivatives of the model
-    (and of f_u in the control law), which are left out (module docstring)."""
+def segment_variational(Z, P, tgt, ends, G, mode):
+    """End states and segment Jacobians G_j (NS, N, N) in one pass, by RK4's variational
+    equations: ``mode`` GAUSS_NEWTON leaves out the lambda-weighted second derivatives of the
+    model (and of f_u in the control law), EXACT includes them (module docstring)."""
     ns = Z.shape[0] - 1
     ni = int(P[P_NI])
     N = Z.shape[1]
@@ -495,7 +620,7 @@ def segment_gauss_newton(Z, P, tgt, ends, G):
         z = Z[j].copy()
         work, du, dus, rotor = _segment_workspace(P, N)
         Phi = np.empty((N, N))
-        ok = _integrate_gn(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, Phi)
+        ok = _integrate_gn(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, Phi, mode)
         if not ok:
             z[:] = np.nan
             Phi[:, :] = np.nan

@@ -234,20 +234,31 @@ properties:
       nonlinear_jacobian:
         description: >-
           segment Jacobian blocks of M3 and M4, gauss_newton (variational equations without the
-          costate-weighted second derivatives of the model; linear convergence) or fd (forward
-          differences, the paper's way)
-        enum: [gauss_newton, fd]
+          costate-weighted second derivatives of the model; linear convergence), exact (with
+          them, by differences of exact first derivatives; quadratic convergence, several times
+          dearer per iteration) or fd (forward differences, the paper's way); one for both
+          models or a mapping per model, e.g. {M3: exact, M4: gauss_newton}
+        oneOf:
+          - enum: [gauss_newton, exact, fd]
+          - type: object
+            additionalProperties: false
+            properties:
+              M3: {enum: [gauss_newton, exact, fd]}
+              M4: {enum: [gauss_newton, exact, fd]}
       nonlinear_reuse:
         description: >-
           as reuse, for M3 and M4 (default: reuse); Gauss-Newton blocks converge as fast when kept
           a few iterations, and an iteration that keeps them costs about half [-]
         type: integer
         minimum: 0
-      nonlinear_fd_fallback:
+      nonlinear_fallback:
         description: >-
-          M3, M4 with gauss_newton blocks: switch to finite-difference blocks (Newton proper)
-          when the damping on fresh Gauss-Newton blocks falls below 0.01 near the solution (residual below 1e-3 of the initial), or where it would be declared diverged (default true)
-        type: boolean
+          M3, M4 with gauss_newton blocks: the blocks to continue with (Newton proper) when
+          Gauss-Newton stalls or converges slowly near the solution (damping on fresh blocks
+          below 0.01, or the residual down less than 2x in two iterations, once it is below
+          1e-3 of the initial one), or where it would be declared diverged; none to never
+          switch (default exact)
+        enum: [exact, fd, none]
       nonlinear_broyden:
         description: as broyden, for M3 and M4 (default broyden; needs nonlinear_reuse >= 1)
         type: boolean
