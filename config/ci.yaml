@@ -65,14 +65,16 @@ solve:
   damping:
     initial: 1.0
     minimum: 1.0e-4
-  nonlinear_jacobian: gauss_newton
+  nonlinear_jacobian: {M3: exact, M4: gauss_newton}
+  nonlinear_fallback: exact
   nonlinear_reuse: 4
   nonlinear_broyden: true
   grids:
     - {maneuver: [bobup, slalom, turn], model: [M1, M2], ns: 200, ni: 4, start: impulsive}
     # the nonlinear models on the bob-up, warm-started as in the full study
     - {maneuver: bobup, model: M3, ns: 200, ni: 4, start: "warm:M1-NS200-NI4"}
-    - {maneuver: bobup, model: M4, ns: 200, ni: 4, start: "warm:M2-NS200-NI4"}
+    - {maneuver: [bobup, slalom], model: M4, ns: 200, ni: 4, start: "warm:M2-NS200-NI4"}
+    - {maneuver: slalom, model: M3, ns: 200, ni: 4, start: "warm:M4-NS200-NI4"}
   ns_study: {maneuver: bobup, model: M1, ns: [30, 40, 50, 100], ni: 4}
   ni_study: {maneuver: bobup, model: M1, ns: 50, ni: [2, 4]}
   start_study:
@@ -83,4 +85,4 @@ solve:
     starts: [impulsive, "warm:M1-NS200-NI4", "warm:M2-NS200-NI4"]
     max_iterations: 15
   ns_solution_study: {maneuver: slalom, model: M3, ns: [100, 200], ni: 4,
-                      start: "warm:M1-NS200-NI4"}
+                      start: "warm:M4-NS200-NI4"}

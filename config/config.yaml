@@ -58,7 +58,12 @@ solve:
   tolerance: 1.0e-8       # scaled maximum norm of the Newton correction
   max_iterations: 40
   jacobian: exact         # exact (variational equations) | fd (forward differences, the paper's)
-  nonlinear_jacobian: gauss_newton   # M3, M4: gauss_newton (variational, no 2nd derivatives) | fd
+  # M3, M4 blocks: gauss_newton (variational, no 2nd derivatives) | exact (with them) | fd; per
+  # model here: an exact M3 iteration costs about 1.5 Gauss-Newton ones and converges
+  # quadratically (5-7 iterations measured), an exact M4 iteration about 4 (its rotor states
+  # add to the second derivatives); Gauss-Newton M4 switches to exact blocks near the solution
+  nonlinear_jacobian: {M3: exact, M4: gauss_newton}
+  nonlinear_fallback: exact
   nonlinear_reuse: 4      # M3, M4: keep the Gauss-Newton blocks up to 4 iterations ...
   nonlinear_broyden: true # ... with Broyden updates (as fast per iteration count, half the cost)
   reuse: 0                # iterations that may keep the Jacobian blocks (0: full Newton)
@@ -70,8 +75,13 @@ solve:
   grids:
     - {maneuver: [bobup, slalom, turn], model: [M1, M2], ns: 1500, ni: 6, start: impulsive}
     # the nonlinear models warm-started from the linear model with their states (DESIGN section 7)
-    - {maneuver: [bobup, slalom, turn], model: M3, ns: 1500, ni: 6, start: "warm:M1-NS1500-NI6"}
+    - {maneuver: [bobup, turn], model: M3, ns: 1500, ni: 6, start: "warm:M1-NS1500-NI6"}
     - {maneuver: [bobup, slalom, turn], model: M4, ns: 1500, ni: 6, start: "warm:M2-NS1500-NI6"}
+    # the M3 slalom from M4: from M1's solution (58 deg of bank) M3's control law has no
+    # stationary point near the linear controls and the first integration blows up (measured at
+    # NS 150-1500; also with 25 % amplitude continuation and from the impulsive start); M4 is
+    # the closer start (its rotor states are dropped) and, here, the cheaper model per iteration
+    - {maneuver: slalom, model: M3, ns: 1500, ni: 6, start: "warm:M4-NS1500-NI6"}
   ns_study: {maneuver: bobup, model: M1, ns: [20, 30, 40, 50, 100, 200], ni: 6}
   ni_study: {maneuver: bobup, model: M1, ns: 50, ni: [2, 4, 6, 8]}
   # Fig. 9: the M3 bob-up from the impulsive start, from M1 (the grids run) and from M2
@@ -82,6 +92,6 @@ solve:
     ni: 6
     starts: [impulsive, "warm:M1-NS1500-NI6", "warm:M2-NS1500-NI6"]
     max_iterations: 15
-  # Fig. 21: the M3 slalom at several NS (NS1500 is the grids run), warm-started from M1
+  # Fig. 21: the M3 slalom at several NS (NS1500 is the grids run), warm-started from M4
   ns_solution_study: {maneuver: slalom, model: M3, ns: [150, 300, 600, 1500], ni: 6,
-                      start: "warm:M1-NS1500-NI6"}
+                      start: "warm:M4-NS1500-NI6"}
