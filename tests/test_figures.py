@@ -335,10 +335,20 @@ def test_written_files_are_not_private(tmp_path):
 
 
 def test_every_figure_has_a_report_caption():
+    """The figure rule's one caption file (Snakemake does not expand wildcards in a caption
+    path, so ``{fig}.rst`` broke ``snakemake --report``) renders, as Snakemake renders it with
+    Jinja, one sentence per figure naming the paper's figure."""
     from pathlib import Path
+    from types import SimpleNamespace
 
-    report = Path(__file__).resolve().parents[1] / "workflow" / "report"
+    import jinja2
+
+    root = Path(__file__).resolve().parents[1]
+    rule = (root / "workflow" / "rules" / "figures.smk").read_text()
+    assert 'caption="../report/figure.rst"' in rule
+    template = jinja2.Environment().from_string(
+        (root / "workflow" / "report" / "figure.rst").read_text())
     for name in figures.FIGURES:
-        caption = report / f"{name}.rst"
-        assert caption.is_file(), caption
-        assert f"(paper Fig. {int(name[3:5])}" in caption.read_text()
+        text = template.render(snakemake=SimpleNamespace(wildcards=SimpleNamespace(fig=name)))
+        assert f"(paper Fig. {int(name[3:5])}" in text, name
+        assert "{" not in text and text.strip().count("\n") == 0

@@ -40,7 +40,7 @@ rule figure:
     input:
         lambda wildcards: figure_inputs(wildcards.fig),
     output:
-        report("results/figures/{fig}.png", caption="../report/{fig}.rst", category="Figures"),
+        report("results/figures/{fig}.png", caption="../report/figure.rst", category="Figures"),
     log:
         "logs/report/{fig}.log",
     wildcard_constraints:
