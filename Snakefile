@@ -51,7 +51,9 @@ rule all:
                flight=config.get("linearize", {}).get("flights", [])),
         expand("results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc", zip,
                **solve_wildcards(config)),
-        [r["path"] for r in start_study_runs(config) if r["own"]],
+        [r["path"] for r in start_runs(config)],
+        expand("results/tables/start_ns_study.{ext}", ext=("csv", "md"))
+        if start_study_runs(config, "start_ns_study") else [],
         expand("results/figures/{fig}.png", fig=configured_figures()),
         expand("results/tables/iteration_cost.{ext}", ext=("csv", "md"))
         if solution_paths(config, "grids", "bobup") else [],

@@ -84,5 +84,7 @@ solve:
     ni: 4
     starts: [impulsive, "warm:M1-NS200-NI4", "warm:M2-NS200-NI4"]
     max_iterations: 15
+  start_ns_study: {maneuver: bobup, model: M4, ns: [100, 200], ni: 4,
+                   starts: [impulsive, "warm:M2-NS200-NI4"], max_iterations: 40}
   ns_solution_study: {maneuver: slalom, model: M3, ns: [100, 200], ni: 4,
                       start: "warm:M4-NS200-NI4"}

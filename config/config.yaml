@@ -92,6 +92,15 @@ solve:
     ni: 6
     starts: [impulsive, "warm:M1-NS1500-NI6", "warm:M2-NS1500-NI6"]
     max_iterations: 15
+  # the smallest NS at which M4 converges from each start (the paper: NS1500 from the impulsive
+  # start); RK4 needs NS >= 56 at NI6 here (M4's advancing flap mode, 92 rad/s, with 0.03 s steps)
+  start_ns_study:
+    maneuver: bobup
+    model: M4
+    ns: [60, 75, 100, 150, 300]
+    ni: 6
+    starts: [impulsive, "warm:M2-NS1500-NI6"]
+    max_iterations: 40
   # Fig. 21: the M3 slalom at several NS (NS1500 is the grids run), warm-started from M4
   ns_solution_study: {maneuver: slalom, model: M3, ns: [150, 300, 600, 1500], ni: 6,
                       start: "warm:M4-NS1500-NI6"}

@@ -395,10 +395,12 @@ def _maneuver_problems(cfg):
                         f"solve.damping.initial ({damping['initial']!r})")
     where = [(f"solve.grids[{i}]", run) for i, run in enumerate(sc.get("grids", []))]
     where += [(f"solve.{key}", sc[key]) for key in RUN_STUDIES if key in sc]
-    if "start_study" in sc:
-        name = sc["start_study"]["maneuver"]
+    for key in START_STUDIES:
+        if key not in sc:
+            continue
+        name = sc[key]["maneuver"]
         if name not in maneuvers:
-            problems.append(f"solve.start_study.maneuver: got {name!r}; allowed: one of "
+            problems.append(f"solve.{key}.maneuver: got {name!r}; allowed: one of "
                             + (", ".join(maneuvers) or "(no maneuvers configured)"))
     for path, run in where:
         for name in _as_list(run["maneuver"]):
@@ -426,21 +428,33 @@ def _maneuver_problems(cfg):
             elif (man, m, rns, rni) not in starts:
                 problems.append(f"{path}.start: got {start!r}; allowed: a configured run of "
                                 f"manoeuvre {man!r} (add {m} NS{rns} NI{rni} to solve.grids)")
-    if "start_study" in sc:
-        st = sc["start_study"]
+    limits = {}
+    for study in START_STUDIES:
+        if study not in sc:
+            continue
+        st = sc[study]
         for i, start in enumerate(st["starts"]):
             if not start.startswith("warm:"):
                 continue
             m, rest = start[len("warm:"):].split("-NS")
             rns, rni = (int(v) for v in rest.split("-NI"))
             key = (st["maneuver"], m, rns, rni)
-            if key == (st["maneuver"], st["model"], int(st["ns"]), int(st["ni"])):
-                problems.append(f"solve.start_study.starts[{i}]: got {start!r}; a solve cannot "
+            if key in {(st["maneuver"], st["model"], int(ns), int(st["ni"]))
+                       for ns in _as_list(st["ns"])}:
+                problems.append(f"solve.{study}.starts[{i}]: got {start!r}; a solve cannot "
                                 "start from itself")
             elif key not in starts:
-                problems.append(f"solve.start_study.starts[{i}]: got {start!r}; allowed: a "
+                problems.append(f"solve.{study}.starts[{i}]: got {start!r}; allowed: a "
                                 f"configured run of manoeuvre {st['maneuver']!r} (add {m} "
                                 f"NS{rns} NI{rni} to solve.grids)")
+        for run in start_study_runs(cfg, study):
+            if not run["own"]:
+                continue
+            old = limits.setdefault(run["path"], (run["max_iterations"], study))
+            if old[0] != run["max_iterations"]:
+                problems.append(f"solve.{study}.max_iterations: got {run['max_iterations']!r} "
+                                f"for {run['path']}, but solve.{old[1]} has {old[0]!r} for it; "
+                                "allowed: the same limit in both")
     return problems
 
 
@@ -585,8 +599,14 @@ def start_tag(start):
     return start[len("warm:"):] if start.startswith("warm:") else start
 
 
-def start_study_runs(cfg):
-    """The solves of ``solve.start_study`` (Fig. 9), each with the file that holds it.
+#: studies of solves from several starts: ``start_study`` (Fig. 9, one NS) and
+#: ``start_ns_study`` (the smallest NS that converges from each start, a list of NS)
+START_STUDIES = ("start_study", "start_ns_study")
+
+
+def start_study_runs(cfg, study="start_study"):
+    """The solves of ``solve.start_study`` (Fig. 9) or ``solve.start_ns_study``, each with the
+    file that holds it.
 
     A start that the grids (or studies) already run for the same (manoeuvre, model, NS, NI)
     reuses that solution file; the others get their own file (:data:`START_STUDY_PATH`).
@@ -594,24 +614,40 @@ def start_study_runs(cfg):
     Returns
     -------
     list of dict
-        ``{"maneuver", "model", "ns", "ni", "start", "path", "own"}``, in the order of
-        ``starts``; ``own`` is True for the files the start study itself makes.
+        ``{"maneuver", "model", "ns", "ni", "start", "path", "own", "max_iterations"}``, by NS
+        then in the order of ``starts``; ``own`` is True for the files the study itself makes;
+        ``max_iterations`` the study's limit (None: ``solve.max_iterations``).
     """
-    st = cfg.get("solve", {}).get("start_study")
+    sc = cfg.get("solve", {})
+    st = sc.get(study)
     if not st:
         return []
-    man, model, ns, ni = st["maneuver"], st["model"], int(st["ns"]), int(st["ni"])
+    man, model, ni = st["maneuver"], st["model"], int(st["ni"])
+    limit = st.get("max_iterations")
     existing = {(r["maneuver"], r["model"], r["ns"], r["ni"]): r["start"] for r in solve_runs(cfg)}
     out = []
-    for start in st["starts"]:
-        if existing.get((man, model, ns, ni)) == start:
-            path, own = SOLUTION_PATH.format(maneuver=man, model=model, ns=ns, ni=ni), False
-        else:
-            path = START_STUDY_PATH.format(maneuver=man, model=model, ns=ns, ni=ni,
-                                           start=start_tag(start))
-            own = True
-        out.append({"maneuver": man, "model": model, "ns": ns, "ni": ni, "start": start,
-                    "path": path, "own": own})
+    for ns in (int(v) for v in _as_list(st["ns"])):
+        for start in st["starts"]:
+            if existing.get((man, model, ns, ni)) == start:
+                path, own = SOLUTION_PATH.format(maneuver=man, model=model, ns=ns, ni=ni), False
+            else:
+                path = START_STUDY_PATH.format(maneuver=man, model=model, ns=ns, ni=ni,
+                                               start=start_tag(start))
+                own = True
+            out.append({"maneuver": man, "model": model, "ns": ns, "ni": ni, "start": start,
+                        "path": path, "own": own,
+                        "max_iterations": None if limit is None else int(limit)})
+    return out
+
+
+def start_runs(cfg):
+    """The own solves of every start study, each once."""
+    out, seen = [], set()
+    for study in START_STUDIES:
+        for run in start_study_runs(cfg, study):
+            if run["own"] and run["path"] not in seen:
+                seen.add(run["path"])
+                out.append(run)
     return out
 
 
@@ -620,8 +656,8 @@ def solution_paths(cfg, source, maneuver=None):
     ``maneuver``), ``"ns_study"``, ``"ni_study"``, ``"ns_solution_study"`` or ``"start_study"``;
     in configuration order, each once."""
     sc = cfg.get("solve", {})
-    if source == "start_study":
-        return [r["path"] for r in start_study_runs(cfg)]
+    if source in START_STUDIES:
+        return [r["path"] for r in start_study_runs(cfg, source)]
     entries = list(sc.get("grids", [])) if source == "grids" else (
         [sc[source]] if source in sc else [])
     out = []
@@ -680,18 +716,26 @@ def solve_slice(cfg, maneuver):
     """
     flight = maneuver_flight(cfg, maneuver)
     settings = {k: v for k, v in cfg["solve"].items()
-                if k not in ("grids", "start_study") + RUN_STUDIES}
+                if k not in ("grids",) + START_STUDIES + RUN_STUDIES}
     return copy.deepcopy({"aircraft": cfg["aircraft"], "flights": {flight: cfg["flights"][flight]},
                           "maneuvers": {maneuver: cfg["maneuvers"][maneuver]},
                           "solve": settings})
 
 
-def start_study_slice(cfg, maneuver):
-    """:func:`solve_slice` for a solve of the start study, with its own iteration limit."""
+def start_study_slice(cfg, maneuver, model=None, ns=None, ni=None, start=None):
+    """:func:`solve_slice` for a solve of a start study, with that study's iteration limit
+    (the study that lists the run: model, NS, NI and the start's file tag; without them, that of
+    ``start_study``)."""
     out = solve_slice(cfg, maneuver)
-    st = cfg["solve"].get("start_study", {})
-    if "max_iterations" in st:
-        out["solve"]["max_iterations"] = int(st["max_iterations"])
+    limit = cfg["solve"].get("start_study", {}).get("max_iterations")
+    if model is not None:
+        for run in start_runs(cfg):
+            if (run["maneuver"], run["model"], run["ns"], run["ni"], start_tag(run["start"])) \
+                    == (maneuver, model, int(ns), int(ni), start):
+                limit = run["max_iterations"]
+                break
+    if limit is not None:
+        out["solve"]["max_iterations"] = int(limit)
     return out
 
 

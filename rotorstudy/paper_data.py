@@ -41,3 +41,9 @@ def table3_roots(column):
         if s.imag != 0:
             out.append(s.conjugate())
     return np.array(out)
+
+#: the paper's smallest converging node counts (Kim et al. 2008, section V), by model
+MIN_NS_NOTES = {
+    "M3": "the M3 slalom from M1 needed NS600 (Fig. 21).",
+    "M4": "M4 converged from the impulsive start only at NS1500 (NI6).",
+}

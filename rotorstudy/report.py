@@ -143,3 +143,52 @@ def eigenvalue_figure(linear_ds, path, with_paper=True):
     fig.tight_layout(rect=(0, 0.12 if with_paper else 0.07, 1, 1))
     _save(fig, path)
     plt.close(fig)
+
+
+def write_start_ns_table(datasets, csv_path, md_path):
+    """The smallest NS that converges from each start: one row per solution (NS, start, result,
+    iterations, J, solve time), and the smallest converged NS per start.
+
+    Parameters
+    ----------
+    datasets : sequence of xarray.Dataset
+        Solutions of ``solve.start_ns_study`` (any order).
+    csv_path, md_path : path-like
+        Outputs (written atomically).
+    """
+    import pandas as pd
+
+    rows = []
+    for ds in datasets:
+        a = ds.attrs
+        seconds = ds["seconds"].values if "seconds" in ds else np.array([])
+        rows.append({"maneuver": a["maneuver"], "model": a["model"], "ns": int(a["ns"]),
+                     "ni": int(a["ni"]), "start": str(a["start"]),
+                     "converged": int(a["converged"]), "reason": str(a["reason"]),
+                     "iterations": int(a["iterations"]),
+                     "cost": float(a["cost"]) if a["converged"] else np.nan,
+                     "seconds": float(np.nansum(seconds)),
+                     "jacobian": str(a.get("jacobian", ""))})
+    if not rows:
+        raise ValueError("start_ns_study: no solution files given")
+    df = pd.DataFrame(rows).sort_values(["start", "ns"], kind="stable")
+    _atomic_text(csv_path, df.to_csv(index=False))
+    first = df.iloc[0]
+    lines = [f"# Smallest NS that converges, {first['model']} {first['maneuver']}, "
+             f"NI{first['ni']}", ""]
+    note = paper_data.MIN_NS_NOTES.get(str(first["model"]))
+    if note:
+        lines += [f"Paper: {note}", ""]
+    lines += ["| start | smallest converged NS | NS tried |", "|---|---|---|"]
+    for start, grp in df.groupby("start", sort=False):
+        ok = grp[grp["converged"] == 1]["ns"]
+        lines.append(f"| {start} | {int(ok.min()) if len(ok) else 'none'} | "
+                     + ", ".join(str(v) for v in grp["ns"]) + " |")
+    lines += ["", "| NS | start | result | iterations | J | solve time [s] | blocks |",
+              "|---|---|---|---|---|---|---|"]
+    for r in df.itertuples():
+        cost = f"{r.cost:.4f}" if r.converged else "–"
+        lines.append(f"| {r.ns} | {r.start} | {r.reason} | {r.iterations} | {cost} | "
+                     f"{r.seconds:.1f} | {r.jacobian} |")
+    _atomic_text(md_path, "\n".join(lines) + "\n")
+    return df

@@ -352,3 +352,20 @@ def test_every_figure_has_a_report_caption():
         text = template.render(snakemake=SimpleNamespace(wildcards=SimpleNamespace(fig=name)))
         assert f"(paper Fig. {int(name[3:5])}" in text, name
         assert "{" not in text and text.strip().count("\n") == 0
+
+
+def test_start_ns_table_gives_the_smallest_converged_ns_per_start(tmp_path):
+    from rotorstudy import report
+
+    runs = [(60, "impulsive", False), (75, "impulsive", True), (100, "impulsive", True),
+            (60, "warm:M2-NS1500-NI6", True), (100, "warm:M2-NS1500-NI6", True)]
+    datasets = [make_solution("M4", "bobup", ns=ns, ni=6, converged=ok, start=start,
+                              reason="converged" if ok else "too many iterations")
+                for ns, start, ok in runs]
+    df = report.write_start_ns_table(datasets[::-1], tmp_path / "t.csv", tmp_path / "t.md")
+    assert len(df) == 5
+    md = (tmp_path / "t.md").read_text()
+    assert "| impulsive | 75 | 60, 75, 100 |" in md
+    assert "| warm:M2-NS1500-NI6 | 60 | 60, 100 |" in md
+    assert "NS1500" in md and "Paper:" in md
+    assert pd.read_csv(tmp_path / "t.csv")["converged"].tolist() == [0, 1, 1, 1, 1]

@@ -145,6 +145,29 @@ def test_runs_and_wildcards_of_the_committed_configs():
     assert st[2]["path"] == "results/solutions/bobup/starts/M3-NS1500-NI6-M2-NS1500-NI6.nc"
 
 
+def test_start_ns_study_runs_and_their_iteration_limit():
+    """Every NS from every start; a start the grids run reuses that file; the study's own
+    iteration limit reaches its solves; a file shared with the start study must have one limit."""
+    from rotorstudy.config import start_runs, start_study_runs, start_study_slice
+
+    st = start_study_runs(CI, "start_ns_study")
+    assert [(r["ns"], r["start"], r["own"]) for r in st] == [
+        (100, "impulsive", True), (100, "warm:M2-NS200-NI4", True),
+        (200, "impulsive", True), (200, "warm:M2-NS200-NI4", False)]
+    assert st[3]["path"] == "results/solutions/bobup/M4-NS200-NI4.nc"
+    assert st[0]["path"] == "results/solutions/bobup/starts/M4-NS100-NI4-impulsive.nc"
+    own = {r["path"] for r in start_runs(CI)}
+    assert st[0]["path"] in own and st[3]["path"] not in own
+    assert start_study_slice(CI, "bobup", "M4", "100", "4", "impulsive")["solve"][
+        "max_iterations"] == 40
+    assert start_study_slice(CI, "bobup", "M3", "200", "4", "impulsive")["solve"][
+        "max_iterations"] == CI["solve"]["start_study"]["max_iterations"]
+    cfg = copy.deepcopy(CI)
+    cfg["solve"]["start_ns_study"].update(model="M3", ns=[200], starts=["impulsive"])
+    with pytest.raises(ConfigError, match=r"solve\.start_ns_study\.max_iterations"):
+        validate_config(cfg, base_dir=ROOT)
+
+
 def test_models_m3_m4_in_a_grid_are_built():
     cfg = copy.deepcopy(CI)
     cfg["solve"]["grids"].append({"maneuver": "bobup", "model": "M4", "ns": 1500, "ni": 6})

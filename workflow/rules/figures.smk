@@ -71,3 +71,22 @@ rule iteration_cost:
         "Iteration cost per model (the paper's Figs. 19 and 20 as a table)"
     script:
         "../scripts/iteration_cost.py"
+
+
+# The smallest NS that converges from each start (solve.start_ns_study), as a table.
+rule start_ns_table:
+    input:
+        lambda wildcards: solution_paths(config, "start_ns_study"),
+    output:
+        csv="results/tables/start_ns_study.csv",
+        md="results/tables/start_ns_study.md",
+    log:
+        "logs/report/start_ns_study.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    message:
+        "Smallest NS that converges per start"
+    script:
+        "../scripts/start_ns_table.py"

@@ -1,7 +1,7 @@
 # Solve stage: one manoeuvre, one model, one grid -> results/solutions/{maneuver}/{model}-NS{ns}-NI{ni}.nc
 # (DESIGN sections 6-8). Which solves exist is config: solve.grids, solve.ns_study, solve.ni_study.
 from rotorstudy.config import (
-    maneuver_flight, solve_slice, solve_start, solve_wildcards, start_study_runs,
+    maneuver_flight, solve_slice, solve_start, solve_wildcards, start_runs, start_study_runs,
     start_study_slice,
 )
 
@@ -57,7 +57,8 @@ def start_study_inputs(wildcards):
     return inputs
 
 
-# The start study (paper Fig. 9): the same solve from the starts no grids run has.
+# The start studies (paper Fig. 9; the smallest NS per start): the same solve from the starts no
+# grids run has.
 rule solve_start_study:
     input:
         unpack(start_study_inputs),
@@ -68,7 +69,8 @@ rule solve_start_study:
     benchmark:
         "benchmarks/out/solve/{maneuver}/starts/{model}-NS{ns}-NI{ni}-{start}.tsv"
     params:
-        config=lambda wildcards: start_study_slice(config, wildcards.maneuver),
+        config=lambda wildcards: start_study_slice(config, wildcards.maneuver, wildcards.model,
+                                                   wildcards.ns, wildcards.ni, wildcards.start),
         start=lambda wildcards: ("impulsive" if wildcards.start == "impulsive"
                                  else "warm:" + wildcards.start),
     wildcard_constraints:

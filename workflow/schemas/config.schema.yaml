@@ -387,6 +387,38 @@ properties:
             type: integer
             minimum: 1
             maximum: 1000
+      start_ns_study:
+        description: >-
+          the smallest NS at which a solve converges from each start (the paper's M4 needed
+          NS1500 from the impulsive start): the solve at every NS from every start, tabulated in
+          results/tables/start_ns_study.{csv,md}; a start that a grids run already has reuses its
+          file
+        type: object
+        additionalProperties: false
+        required: [maneuver, model, ns, ni, starts]
+        properties:
+          maneuver: {$ref: "#/$defs/name", description: manoeuvre (a name from maneuvers)}
+          model: {$ref: "#/$defs/model"}
+          ns:
+            description: numbers of shooting segments to try [-]
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {$ref: "#/$defs/ns"}
+          ni: {$ref: "#/$defs/ni"}
+          starts:
+            description: initial guesses (impulsive or warm:MODEL-NSx-NIy, a configured run)
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items:
+              type: string
+              pattern: "^(impulsive|warm:M[1-4]-NS[0-9]+-NI[0-9]+)$"
+          max_iterations:
+            description: Newton iteration limit for these solves (default solve.max_iterations) [-]
+            type: integer
+            minimum: 1
+            maximum: 1000
       ni_study:
         description: convergence study in the number of RK4 steps per segment (paper Fig. 8)
         type: object
