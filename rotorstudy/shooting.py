@@ -13,11 +13,12 @@ The BNDSCO procedure of the paper (§III) with a modern Newton method:
   SuperLU (:func:`scipy.sparse.linalg.splu`, partial pivoting): never dense, no condensing (the
   condensed ``G_{NS-1}...G_0`` is hopelessly ill-conditioned for an unstable system).
 - Blocks ``G_j = ∂z(t_{j+1})/∂Z_j`` either exactly (``jacobian="exact"``: the variational
-  equations integrated with the same RK4 stages, so G is the exact derivative of the discrete
-  segment map), or by the same variational equations without the costate-weighted second
-  derivatives of the model (``jacobian="gauss_newton"``, the nonlinear models: Newton's method
-  becomes the Gauss–Newton method of SQP, linearly convergent to the exact solution, since the
-  residual stays exact), or by forward differences of the segment integration
+  equations integrated with the same RK4 stages, so G is the derivative of the discrete segment
+  map; for the nonlinear models with second derivatives of the model by differences of exact
+  first derivatives), or by the same variational equations without the costate-weighted second
+  derivatives of the model (``jacobian="gauss_newton"``, the nonlinear models only: Newton's
+  method becomes the Gauss–Newton method of SQP, linearly convergent to the exact solution,
+  since the residual stays exact), or by forward differences of the segment integration
   (``jacobian="fd"``, the paper's way: N extra integrations of every segment). All segments
   are computed by one numba call per Jacobian, in parallel over segments.
 - Block reuse: ``reuse=k`` keeps the blocks (and the LU factors) of the last full rebuild for up to

@@ -156,8 +156,8 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
         ``flights``, ``maneuvers`` and ``solve``.
     maneuver_name : str
         Key under ``maneuvers``.
-    model : {'M1', 'M2'}
-        Linear model (M3 and M4 are not implemented yet).
+    model : {'M1', 'M2', 'M3', 'M4'}
+        The model; M3 and M4 start best warm, from a lower model's solution.
     ns, ni : int
         Shooting segments and RK4 steps per segment.
     linear_ds : xarray.Dataset
@@ -186,8 +186,6 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start="impulsive", thre
 
     Raises
     ------
-    NotImplementedError
-        For M3 and M4.
     ValueError
         For an unknown manoeuvre, model or start method.
     """
