@@ -41,6 +41,7 @@ include: "workflow/rules/figures.smk"
 
 rule all:
     input:
+        "results/config_used.yaml",
         expand("results/trim/{flight}.nc", flight=config["flights"]),
         expand("results/linear/{flight}.nc", flight=config.get("linearize", {}).get("flights", [])),
         expand("results/tables/table3_eigenvalues_{flight}.{ext}",

@@ -53,3 +53,20 @@ rule eigenvalue_figure:
         "Eigenvalue map at {wildcards.flight}"
     script:
         "../scripts/eigenvalue_figure.py"
+
+
+# The configuration this run used (after --configfile and --config), for the HTML report.
+rule config_used:
+    output:
+        report("results/config_used.yaml", caption="../report/config_used.rst",
+               category="Configuration"),
+    params:
+        config=lambda wildcards: dict(config),
+    message:
+        "The configuration of this run"
+    run:
+        import yaml
+
+        from rotorstudy.figures import _atomic_text
+
+        _atomic_text(output[0], yaml.safe_dump(params.config, sort_keys=False))
