@@ -43,8 +43,12 @@ way), or RK4's variational equations (``segment_variational``) in one of two mod
   exact complex-step first derivatives, at every RK4 stage; the control law's sensitivity from
   the implicit-function theorem on dH/du = 0 with H_uu = (lambda^T f)_uu + lambda_CO R. The
   blocks are the derivative of the discrete segment map to the differences' error (tested
-  against central differences of the segment map), so Newton converges quadratically. A stage
-  costs n + 4 more model Jacobian evaluations than a Gauss-Newton stage.
+  against central differences of the segment map at 60 kt), so Newton converges quadratically.
+  A stage costs one more model Jacobian per non-kinematic state and one more f_u per control
+  than a Gauss-Newton stage. Limit: near hover the model depends on the in-plane advance ratio
+  mu = |v| (wake skew), a cone at mu = 0, so second derivatives there are ill-defined; the
+  blocks of the short hover bob-up are within 7e-4 of central differences (measured), still
+  enough for 5-6 Newton iterations on the hover bob-up (Fig. 9).
 
 One flat problem array ``P`` (named offsets below) carries everything, the aircraft parameter
 array included, so the segment kernels have the signatures of the linear ones. Everything runs
