@@ -10,8 +10,9 @@ For every model and mode it runs exactly one Newton iteration (after JIT warm-up
 the study uses (M1, M2: impulsive; M3 from M1; M4 from M2) and prints the wall time of that
 iteration, relative to M1's in the same mode, and its call ratio (model right-hand-side and
 Jacobian evaluations over those of one forward simulation, NS NI 4). ``fast`` is the pipeline's
-mode (exact variational blocks for M1, M2; Gauss-Newton variational blocks for M3, M4), ``fd``
-forward differences of the segment integration (the paper's way).
+mode (exact variational blocks for M1, M2; for M3, M4 the blocks of ``solve.nonlinear_jacobian``
+in config/config.yaml: exact for M3, Gauss-Newton for M4), ``fd`` forward differences of the
+segment integration (the paper's way).
 """
 import argparse
 from pathlib import Path
@@ -33,7 +34,9 @@ def one_iteration(cfg, model, mode, ns, ni, lin, threads):
         jac, Z0 = ("exact" if mode == "fast" else "fd"), None
     else:
         prob = solve.nonlinear_problem(cfg, "bobup", model, lin)
-        jac = "gauss_newton" if mode == "fast" else "fd"
+        conf = cfg["solve"].get("nonlinear_jacobian", "gauss_newton")
+        conf = conf.get(model, "gauss_newton") if isinstance(conf, dict) else conf
+        jac = conf if mode == "fast" else "fd"
         low = "M1" if model == "M3" else "M2"
         path = ROOT / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc"
         src = (io.read_dataset(path) if path.exists()

@@ -163,7 +163,7 @@ def write_start_ns_table(datasets, csv_path, md_path):
         a = ds.attrs
         seconds = ds["seconds"].values if "seconds" in ds else np.array([])
         rows.append({"maneuver": a["maneuver"], "model": a["model"], "ns": int(a["ns"]),
-                     "ni": int(a["ni"]), "start": str(a["start"]),
+                     "ni": int(a["ni"]), "start": str(a["start"]).removesuffix(".nc"),
                      "converged": int(a["converged"]), "reason": str(a["reason"]),
                      "iterations": int(a["iterations"]),
                      "cost": float(a["cost"]) if a["converged"] else np.nan,
