@@ -250,7 +250,8 @@ _KINEMATIC_ONLY[8:12] = True
 
 @njit
 def _kinematic_column(x, j, fx):
-    """Column j (a kinematics-only state) of f_x by complex step of the kinematics."""
+    """Column j of the kinematic rows (6-11) of f_x by complex step of the kinematics, the other
+    rows zero: the whole column for a kinematics-only state j."""
     h = 1e-30
     xc = np.empty(N3, dtype=np.complex128)
     for i in range(N3):

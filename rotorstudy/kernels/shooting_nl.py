@@ -59,8 +59,10 @@ import numpy as np
 from numba import prange
 
 from .jit import jit, njit
-from .models import _KINEMATIC_ONLY, m3_fu_ws, m3_jacobians_ws, m4_fu, m4_jacobians, solve_or_nan
-from .rigidbody import kinematics
+from .models import (
+    _KINEMATIC_ONLY, _kinematic_column, m3_fu_ws, m3_jacobians_ws, m4_fu, m4_jacobians,
+    solve_or_nan,
+)
 
 P_N = 0          # number of model states n (12 or 21)
 P_MODEL = 1      # 3 or 4
@@ -425,19 +427,15 @@ def _phi_gradient(fx, fu, z, n, g):
 
 @njit
 def _kinematic_gradient(X, z, n, g):
-    """Gradient over the 12 body states of lambda^T (kinematic rows 6-11), by complex step."""
-    h = 1e-30
-    xc = np.empty(N_REDUCED, dtype=np.complex128)
-    out = np.zeros(N_REDUCED, dtype=np.complex128)
-    for i in range(N_REDUCED):
-        xc[i] = X[i]
+    """Gradient over the 12 body states of lambda^T (kinematic rows 6-11), from the exact
+    kinematic Jacobian columns (:func:`rotorstudy.kernels.models._kinematic_column`)."""
+    K = np.empty((N_REDUCED, N_REDUCED))
     for j in range(N_REDUCED):
-        xc[j] = X[j] + 1j * h
-        kinematics(xc, out)
-        xc[j] = X[j]
+        _kinematic_column(X, j, K)
+    for j in range(N_REDUCED):
         s = 0.0
         for i in range(6, N_REDUCED):
-            s += out[i].imag / h * z[n + 1 + i]
+            s += K[i, j] * z[n + 1 + i]
         g[j] = s
 
 
@@ -448,8 +446,8 @@ def _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, ws, fx, fu):
     Forward differences of phi's exact (complex-step) gradient, one direction at a time: a
     state direction costs one f_x, f_u evaluation, a control direction one f_u (its f_x part
     comes from symmetry). The kinematics-only states (psi, x, y, h) enter through the
-    kinematic rows alone, so their columns are differences of the kinematic gradient (zero
-    except for psi). Symmetrised. M3's rotor warm start is copied, so these evaluations do not
+    kinematic rows alone, so their columns are differences of the kinematic gradient (nonzero
+    for psi only). Symmetrised. M3's rotor warm start is copied, so these evaluations do not
     change the integration's own warm starts.
     """
     m = n + N_CONTROLS
@@ -467,10 +465,9 @@ def _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, ws, fx, fu):
         Xp[j] = X[j] + d
         d = Xp[j] - X[j]
         if _KINEMATIC_ONLY[j]:
-            if j == 8:                              # psi: in the position rates only
-                _kinematic_gradient(Xp, z, n, k1)
-                for i in range(N_REDUCED):
-                    W[i, j] = (k1[i] - k0[i]) / d
+            _kinematic_gradient(Xp, z, n, k1)
+            for i in range(N_REDUCED):
+                W[i, j] = (k1[i] - k0[i]) / d
         else:
             wsc[:] = ws
             f1, fx1, fu1 = _model_jac(Xp, U, t, Pac, model, n_az, wsc)
@@ -506,35 +503,7 @@ def _integrate(z, first_step, ni, h, tgt, P, work, du, rotor, dus, record):
     """RK4 over ni steps from global step first_step, in place. dus (ni, 4) gets dU at step
     starts when record is True; du and rotor carry the warm starts from stage to stage.
     Returns False if the state became non-finite."""
-    Jg = np.empty((1, 1))
-    N = z.shape[0]
-    kz, zs, acc = work[0], work[1], work[2]
-    for i in range(ni):
-        s = first_step + i
-        t0 = s * h
-        _stage(z, t0, tgt[2 * s], P, kz, du, rotor, Jg, 0)
-        if record:
-            for c in range(N_CONTROLS):
-                dus[i, c] = du[c]
-        for c in range(N):
-            acc[c] = kz[c]
-            zs[c] = z[c] + 0.5 * h * kz[c]
-        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, 0)
-        for c in range(N):
-            acc[c] += 2.0 * kz[c]
-            zs[c] = z[c] + 0.5 * h * kz[c]
-        _stage(zs, t0 + 0.5 * h, tgt[2 * s + 1], P, kz, du, rotor, Jg, 0)
-        for c in range(N):
-            acc[c] += 2.0 * kz[c]
-            zs[c] = z[c] + h * kz[c]
-        _stage(zs, t0 + h, tgt[2 * s + 2], P, kz, du, rotor, Jg, 0)
-        total = 0.0
-        for c in range(N):
-            z[c] += (h / 6.0) * (acc[c] + kz[c])
-            total += z[c]
-        if not np.isfinite(total):
-            return False
-    return True
+    return _rk4(z, first_step, ni, h, tgt, P, work, du, rotor, dus, record, np.empty((1, 1)), 0)
 
 
 @jit(parallel=True)
@@ -553,25 +522,29 @@ def segment_ends(Z, P, tgt, ends):
 
 
 @njit
-def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi, mode):
-    """RK4 over ni steps with the variational equations of block ``mode`` (:func:`_stage`): z in
-    place, Phi (N, N) from the identity to the RK4 map's derivative (with the Gauss-Newton mode's
-    dropped terms left out). Returns False if the state became non-finite."""
+def _rk4(z, first_step, ni, h, tgt, P, work, du, rotor, dus, record, Phi, mode):
+    """RK4 over ni steps from global step first_step, z in place; with ``mode`` 1 or 2 also the
+    variational equations of that block mode (:func:`_stage`): Phi (N, N) from the identity to
+    the RK4 map's derivative (with the Gauss-Newton mode's dropped terms left out); mode 0 leaves
+    Phi alone. dus (ni, 4) gets dU at step starts when record is True; du and rotor carry the
+    warm starts from stage to stage. Returns False if the state became non-finite."""
     N = z.shape[0]
     kz, zs, acc = work[0], work[1], work[2]
-    Jg = np.empty((N, N))
-    Ps = np.empty((N, N))
-    Kacc = np.empty((N, N))
-    for a in range(N):
-        for b in range(N):
-            Phi[a, b] = 1.0 if a == b else 0.0
+    M = N if mode else 1                    # no matrices without variational equations
+    Jg = np.empty((M, M))
+    Ps = np.empty((M, M))
+    Kacc = np.empty((M, M))
+    if mode:
+        for a in range(N):
+            for b in range(N):
+                Phi[a, b] = 1.0 if a == b else 0.0
     for i in range(ni):
         s = first_step + i
         t0 = s * h
         for a in range(N):
             zs[a] = z[a]
-            for b in range(N):
-                Ps[a, b] = Phi[a, b]
+        if mode:
+            Ps[:, :] = Phi
         for stage in range(4):
             if stage == 0:
                 ts, k2 = t0, 2 * s
@@ -580,7 +553,9 @@ def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi, mode):
             else:
                 ts, k2 = t0 + 0.5 * h, 2 * s + 1
             _stage(zs, ts, tgt[k2], P, kz, du, rotor, Jg, mode)
-            K = Jg @ Ps
+            if record and stage == 0:
+                for c in range(N_CONTROLS):
+                    dus[i, c] = du[c]
             w = 1.0 if stage == 0 or stage == 3 else 2.0
             c = 0.5 * h if stage < 2 else h
             for a in range(N):
@@ -590,19 +565,24 @@ def _integrate_gn(z, first_step, ni, h, tgt, P, work, du, rotor, Phi, mode):
                     acc[a] += w * kz[a]
                 if stage < 3:
                     zs[a] = z[a] + c * kz[a]
-                for b in range(N):
-                    if stage == 0:
-                        Kacc[a, b] = K[a, b]
-                    else:
-                        Kacc[a, b] += w * K[a, b]
-                    if stage < 3:
-                        Ps[a, b] = Phi[a, b] + c * K[a, b]
+            if mode:
+                K = Jg @ Ps
+                for a in range(N):
+                    for b in range(N):
+                        if stage == 0:
+                            Kacc[a, b] = K[a, b]
+                        else:
+                            Kacc[a, b] += w * K[a, b]
+                        if stage < 3:
+                            Ps[a, b] = Phi[a, b] + c * K[a, b]
         total = 0.0
         for a in range(N):
             z[a] += (h / 6.0) * acc[a]
             total += z[a]
-            for b in range(N):
-                Phi[a, b] += (h / 6.0) * Kacc[a, b]
+        if mode:
+            for a in range(N):
+                for b in range(N):
+                    Phi[a, b] += (h / 6.0) * Kacc[a, b]
         if not np.isfinite(total):
             return False
     return True
@@ -624,7 +604,7 @@ def segment_variational(Z, P, tgt, ends, G, mode):
         z = Z[j].copy()
         work, du, dus, rotor = _segment_workspace(P, N)
         Phi = np.empty((N, N))
-        ok = _integrate_gn(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, Phi, mode)
+        ok = _rk4(z, j * ni, ni, P[P_H], tgt, P, work, du, rotor, dus, False, Phi, mode)
         if not ok:
             z[:] = np.nan
             Phi[:, :] = np.nan
