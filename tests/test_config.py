@@ -227,6 +227,7 @@ def _only_grids(cfg, grids):
     cfg["solve"]["grids"] = grids
     for key in ("ns_study", "ni_study", "start_study", "start_ns_study", "ns_solution_study"):
         cfg["solve"].pop(key, None)
+    cfg.pop("sweeps", None)                # the only solves are these grids
     return cfg
 
 

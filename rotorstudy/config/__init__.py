@@ -13,6 +13,8 @@ Modules, in the order a run uses them:
   (:func:`validate_aircraft`);
 - :mod:`~rotorstudy.config.plan` plans the solves, owns the solution path templates and the
   :class:`Start` value;
+- :mod:`~rotorstudy.config.sweeps` plans the model-selection sweeps (their solves, files and
+  starts); :mod:`~rotorstudy.config.sweep_rules` checks them;
 - :mod:`~rotorstudy.config.slices` cuts the part of the configuration each stage depends on and
   hashes it (:func:`config_hash`).
 
@@ -31,6 +33,13 @@ from rotorstudy.config.schema import SCHEMA_PATH, load_schema
 from rotorstudy.config.slices import (
     config_hash, linear_slice, solve_slice, start_study_slice, trim_slice,
 )
+from rotorstudy.config.sweeps import (
+    PARAMETERS, SWEEP_FIGURES, SWEEP_PATH, SWEEP_POINT_BENCHMARK, SWEEP_POINT_LOG,
+    SWEEP_POINT_PATH, SWEEP_SUMMARY_TABLE, SWEEP_TABLE, VALUE_TAG_PATTERN, SweepStart,
+    parameter_unit, sweep_base_value, sweep_jobs, sweep_name_pattern, sweep_point_entry,
+    sweep_point_inputs,
+    sweep_point_job, sweep_point_paths, sweep_point_slice, sweep_targets, value_tag,
+)
 from rotorstudy.config.validate import validate_aircraft, validate_config
 
 __all__ = [
@@ -42,4 +51,10 @@ __all__ = [
     "solve_inputs", "solve_runs", "solve_slice", "solve_start", "solve_wildcards",
     "start_runs", "start_study_runs", "start_study_slice", "start_tag", "trim_slice",
     "validate_aircraft", "validate_config",
+    # the model-selection sweeps
+    "PARAMETERS", "SWEEP_FIGURES", "SWEEP_PATH", "SWEEP_POINT_BENCHMARK", "SWEEP_POINT_LOG",
+    "SWEEP_POINT_PATH", "SWEEP_SUMMARY_TABLE", "SWEEP_TABLE", "VALUE_TAG_PATTERN", "SweepStart",
+    "parameter_unit", "sweep_base_value", "sweep_jobs", "sweep_name_pattern", "sweep_point_entry",
+    "sweep_point_inputs", "sweep_point_job", "sweep_point_paths", "sweep_point_slice",
+    "sweep_targets", "value_tag",
 ]

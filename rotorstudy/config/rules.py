@@ -17,6 +17,9 @@ from rotorstudy.config.plan import (
 )
 from rotorstudy.config.reader import read_yaml
 from rotorstudy.config.schema import format_value, problem, schema_problems
+from rotorstudy.config.sweep_rules import (
+    sweep_definitions, sweep_points, sweep_schema, sweep_starts,
+)
 from rotorstudy.errors import ConfigError
 from rotorstudy.maneuvers import entry_problems, maneuver_from_config
 
@@ -355,6 +358,11 @@ RULES = (
     Rule("config", warm_start_cycles),
     Rule("config", study_iteration_limits),
     Rule("config", control_limits_linear_only),
+    # the model-selection sweeps (rotorstudy/config/sweep_rules.py)
+    Rule("config", sweep_schema),
+    Rule("config", sweep_definitions),
+    Rule("config", sweep_points),
+    Rule("config", sweep_starts),
     Rule("config", input_files),
     Rule("config", aircraft_file),
     Rule("aircraft", hinge_offset),

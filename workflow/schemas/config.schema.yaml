@@ -254,6 +254,12 @@ properties:
           uniqueItems: true
           items: {$ref: "#/$defs/reduced_name"}
 
+  sweeps:
+    description: >-
+      model-selection sweeps by name (their keys: sweeps.schema.yaml here, applied by the rules
+      of rotorstudy/config/sweep_rules.py)
+    type: object
+
   solve:
     description: the multiple-shooting solver and the grid of solves (DESIGN section 7)
     type: object
