@@ -10,8 +10,8 @@ os.environ["PYTHONPATH"] = os.pathsep.join(
 sys.path.insert(0, workflow.basedir)
 
 from rotorstudy.config import (
-    LINEAR_PATH, SOLUTION_PATH, TRIM_PATH, check_config_files, linear_slice, trim_slice,
-    validate_config,
+    LINEAR_PATH, SOLUTION_PATH, TRIM_PATH, check_config_files, linear_slice, sweep_targets,
+    trim_slice, validate_config,
 )
 from rotorstudy.errors import ConfigError
 
@@ -42,6 +42,7 @@ include: "workflow/rules/report.smk"
 include: "workflow/rules/solve.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/validation.smk"
+include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/slurm.smk"
 
 
@@ -67,4 +68,5 @@ rule all:
                ext=("csv", "md")) if "validation" in config else [],
         expand("results/figures/validation_{f}.png", f=("trim", "roots", "derivatives"))
         if "validation" in config else [],
+        sweep_targets(config),
     default_target: True

@@ -98,3 +98,17 @@ solve:
                    starts: [impulsive, "warm:M2-NS200-NI4"], max_iterations: 40}
   ns_solution_study: {maneuver: slalom, model: M3, ns: [100, 200], ni: 4,
                       start: "warm:M4-NS200-NI4"}
+
+# A two-point model-selection sweep (config/README.md, "Sweeps"): the bob-up at 5 and 20 m with
+# all four models on a coarse grid (NS100-NI4: RK4 steps of 0.025 s, inside the stability limit
+# of M2's and M4's flap roots near 92 rad/s), warm-started as the study does.
+sweeps:
+  bobup_height:
+    maneuver: bobup
+    parameter: amplitude
+    values: [5, 20]
+    models: [M1, M2, M3, M4]
+    ns: 100
+    ni: 4
+    starts: {M3: M1, M4: M2}
+    tolerance: {control_rms_deg: 0.5}

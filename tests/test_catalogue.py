@@ -30,6 +30,8 @@ def renamed(cfg, names):
         text = text.replace(f"maneuver: {old}\n", f"maneuver: {new}\n").replace(
             f"- {old}\n", f"- {new}\n")
     cfg["solve"] = yaml.safe_load(text)
+    for sweep in cfg.get("sweeps", {}).values():
+        sweep["maneuver"] = names.get(sweep["maneuver"], sweep["maneuver"])
     return validate_config(cfg, base_dir=ROOT)
 
 

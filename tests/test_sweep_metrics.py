@@ -154,7 +154,7 @@ def test_figures_draw_every_sweep(tmp_path):
     assert {"M1", "M4", "tolerance (0.5 deg RMS)"} <= labels
     assert any("not converged" in label for label in labels)
     fig = sweep_report.summary_figure([a, b])
-    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
+    texts = [t.get_text() for ax in fig.axes for t in ax.get_yticklabels()]
     assert "within up to 15 m" in texts and "none within" not in texts
     assert "within up to 5 m" in texts                      # hop2: M1 0.6 deg at 15
     from rotorstudy.report.common import save_figure

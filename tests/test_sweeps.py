@@ -2,6 +2,8 @@
 plans, their files, inputs and warm-start order, the points' manoeuvres, and the messages."""
 import copy
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -201,3 +203,30 @@ def test_every_sweep_problem_at_once():
     with pytest.raises(ConfigError) as exc:
         check(with_sweeps(a=sweep(maneuver="hop"), b=sweep(starts={"M4": "M4"})))
     assert "(2 problems)" in str(exc.value)
+
+
+def test_snakemake_plans_one_job_per_point_and_model(tmp_path):
+    """`snakemake --summary` plans every sweep solve under rule solve_sweep_point, the sweep
+    files and tables under sweep_collect, the map and summary under sweep_map."""
+    cfg = with_sweeps(hop=sweep(values=[5, 12.5]),
+                      zig=sweep(maneuver="slalom", values=[5, 10], models=["M1", "M4"],
+                                starts={"M4": "neighbour:M1"}))
+    for key in ("reference", "flight_test"):
+        cfg["validation"][key] = str(ROOT / cfg["validation"][key])
+    cfg["aircraft"] = str(ROOT / cfg["aircraft"])
+    check(cfg)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+         str(tmp_path), "--cores", "1", "--configfile", str(tmp_path / "c.yaml"), "--summary"],
+        capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    rule_of = {r[0]: r[2] for r in (line.split("\t") for line in out.stdout.splitlines()[1:])}
+    planned = [j["path"] for j in sweep_jobs(cfg)]
+    assert len(planned) == 8 + 4 and "results/sweeps/hop/M3-12.5.nc" in planned
+    assert {p: rule_of.get(p) for p in planned} == {p: "solve_sweep_point" for p in planned}
+    for name in ("hop", "zig"):
+        assert rule_of[f"results/sweeps/{name}.nc"] == "sweep_collect"
+        assert rule_of[f"results/tables/sweep_{name}.md"] == "sweep_collect"
+    for path in ("results/figures/sweep_map.png", "results/tables/sweeps_summary.md"):
+        assert rule_of[path] == "sweep_map"

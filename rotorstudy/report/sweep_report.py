@@ -20,7 +20,8 @@ import pandas as pd
 from matplotlib.patches import Patch, Rectangle
 from matplotlib.transforms import blended_transform_factory
 
-from .common import MODEL_COLORS, add_legend, new_figure, write_text
+from ..states import MODELS
+from .common import MODEL_COLORS, new_figure, write_text
 from .sweep_metrics import sweep_rows, within_up_to
 
 __all__ = ["map_figure", "parameter_label", "summary_figure", "summary_rows",
@@ -195,9 +196,10 @@ def _map_row(ds, axes):
         ok = conv.sel(model=m).values
         color = MODEL_COLORS.get(m, "k")
         axes[2].plot(x, s, color=color, marker="o", label=m)
-        axes[2].plot(x[~ok], s[~ok], linestyle="none", marker="o", markersize=9,
-                     markerfacecolor="white", markeredgecolor=color,
-                     label="solve that did not converge (hollow)")
+        if (~ok).any():
+            axes[2].plot(x[~ok], s[~ok], linestyle="none", marker="o", markersize=9,
+                         markerfacecolor="white", markeredgecolor=color,
+                         label="solve that did not converge (hollow)")
         for ax in axes[:2]:
             if m != ref:
                 _mark_failures(ax, x, ~ok, color)
@@ -216,6 +218,17 @@ def _map_row(ds, axes):
             ax.invert_xaxis()
     axes[0].set_title(f"{a['sweep']}: {a['maneuver']}, NS{a['ns']}-NI{a['ni']}", loc="left",
                       fontsize=10)
+
+
+def _legend(fig, axes):
+    """One legend below the panels: the models first (M1 ... M4), then the marks."""
+    seen = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            seen.setdefault(label, handle)
+    order = sorted(seen, key=lambda k: (k not in MODELS, MODELS.index(k) if k in MODELS else 0))
+    fig.legend([seen[k] for k in order], order, loc="outside lower center",
+               ncol=min(len(order), 4), fontsize=9, frameon=False)
 
 
 def map_figure(datasets, heading="Model-selection map"):
@@ -239,7 +252,7 @@ def map_figure(datasets, heading="Model-selection map"):
     fig.suptitle(f"{heading}: each model against the reference at the same point, over the "
                  "manoeuvre's aggressiveness\n(RMS over the horizon; solve time: Newton "
                  "iterations after JIT warm-up, 2 cores of a shared machine)", fontsize=11)
-    add_legend(fig, axes)
+    _legend(fig, axes)
     return fig
 
 
@@ -267,18 +280,27 @@ def _summary_row(ax, ds):
             ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, facecolor=color, edgecolor="white",
                                    linewidth=2))
             ax.text(j, i, text, ha="center", va="center", fontsize=8)
+    verdicts = []
+    for model in models:
         last, first_out = upto[model]
-        verdict = ("within at every value" if first_out is None else
-                   "none within" if last is None else f"within up to {last:g} {unit}")
-        ax.text(values.size - 0.35, i, verdict, ha="left", va="center", fontsize=9,
-                fontweight="bold" if first_out is None else "normal")
-    ax.set_xlim(-0.5, values.size + 2.6)
+        verdicts.append("within at every value" if first_out is None else
+                        "none within" if last is None else f"within up to {last:g} {unit}")
+        if model == ds.attrs["reference"]:
+            verdicts[-1] = "reference" + ("" if first_out is None else
+                                          f" (converged up to {last:g} {unit})"
+                                          if last is not None else " (first value failed)")
+    ax.set_xlim(-0.5, values.size - 0.5)
     ax.set_ylim(len(models) - 0.5, -0.5)
+    right = ax.twinx()                    # the verdicts as right-hand tick labels: laid out
+    right.set_ylim(ax.get_ylim())
+    right.set_yticks(range(len(models)), verdicts, fontsize=9)
+    for axis in (ax, right):
+        for side in ("top", "right", "left"):
+            axis.spines[side].set_visible(False)
+        axis.tick_params(length=0)
     ax.set_xticks(range(values.size), [f"{v:g}" for v in values])
     ax.set_yticks(range(len(models)), models)
     ax.set_xlabel(parameter_label(ds) + " (rising aggressiveness to the right)")
-    for side in ("top", "right"):
-        ax.spines[side].set_visible(False)
     a = ds.attrs
     ax.set_title(f"{a['sweep']}: {a['maneuver']}, NS{a['ns']}-NI{a['ni']}; tolerance "
                  f"{a['tolerance_control_rms_deg']:g} deg RMS of every control against "
