@@ -114,3 +114,42 @@ solve:
   # Fig. 21: the M3 slalom at several NS (NS1500 is the grids run), warm-started from M4
   ns_solution_study: {maneuver: slalom, model: M3, ns: [150, 300, 600, 1500], ni: 6,
                       start: "warm:M4-NS1500-NI6"}
+
+# The model-selection map (issue 17; config/README.md, "Sweeps"): each manoeuvre over its
+# amplitude with all four models, every model compared with M4 at the same point. A coarser grid
+# than the paper's keeps the 52 solves near 10 minutes on 2 cores: NS200-NI4 gives RK4 steps of
+# 0.0125 s (10 s horizons) and 0.0175 s (the 14 s turn), inside the stability limit of M2's and
+# M4's flap roots near 92 rad/s (h |s| < 2.8), while an M3 iteration costs about a fifth of one at
+# NS300-NI6. Starts: the linear models impulsive; M4 from M2 at the same point (the slalom: from
+# its own previous point, the first from M2: from M2 alone it needs 36 iterations at 10 m); M3
+# from M1 (bob-up) or from M4 (turn: from M1 the 90 deg turn blows up at this grid; slalom: from
+# M4's point the first integration blows up from 15 m on, from M3's own previous point it
+# converges).
+sweeps:
+  bobup_height:
+    maneuver: bobup
+    parameter: amplitude
+    values: [5, 10, 15, 20, 30]       # (Delta h)_max [m]; the paper's 15
+    models: [M1, M2, M3, M4]
+    ns: 200
+    ni: 4
+    starts: {M3: M1, M4: M2}
+    tolerance: {control_rms_deg: 0.5}
+  slalom_offset:
+    maneuver: slalom
+    parameter: amplitude
+    values: [5, 10, 15, 20]           # (Delta y)_max [m]; the paper's 10
+    models: [M1, M2, M3, M4]
+    ns: 200
+    ni: 4
+    starts: {M3: "neighbour:M4", M4: "neighbour:M2"}
+    tolerance: {control_rms_deg: 0.5}
+  turn_heading:
+    maneuver: turn
+    parameter: amplitude
+    values: [15, 30, 45, 60, 90]      # (Delta psi)_max [deg]; Table 2: 90 (its Eq. 15 flew 45)
+    models: [M1, M2, M3, M4]
+    ns: 200
+    ni: 4
+    starts: {M3: M4, M4: M2}
+    tolerance: {control_rms_deg: 0.5}

@@ -22,6 +22,7 @@ from matplotlib.transforms import blended_transform_factory
 
 from ..states import MODELS
 from .common import MODEL_COLORS, new_figure, write_text
+from .series import axis_label
 from .sweep_metrics import sweep_rows, within_up_to
 
 __all__ = ["map_figure", "parameter_label", "summary_figure", "summary_rows",
@@ -158,12 +159,28 @@ def _mark_failures(ax, x, failed, color):
                 clip_on=False, label="not converged (X at the foot, in the model's colour)")
 
 
+#: a marker per model, sizes falling with fidelity, so that coinciding curves (M1 and M2 often
+#: do) both stay visible
+MODEL_MARKERS = {"M1": ("o", 8), "M2": ("s", 5), "M3": ("^", 6), "M4": ("D", 4)}
+
+
+def _model_style(model):
+    marker, size = MODEL_MARKERS.get(model, ("o", 5))
+    return {"color": MODEL_COLORS.get(model, "k"), "marker": marker, "markersize": size}
+
+
+def _output_name(name):
+    """'lateral position $y_N$' for a reduced state (the long name and symbol of the plots)."""
+    label = axis_label(name, "x")
+    return label[:label.rindex(" [")] if " [" in label else label
+
+
 def _log_panel(ax, x, series, ylabel):
     """Curves ``{model: values}`` on a log axis; 'no data' if none is finite and positive."""
     drawn = False
     for model, y in series.items():
         if np.any(np.isfinite(y) & (y > 0)):
-            ax.plot(x, y, marker="o", color=MODEL_COLORS.get(model, "k"), label=model)
+            ax.plot(x, y, label=model, **_model_style(model))
             drawn = True
     if drawn:
         ax.set_yscale("log")
@@ -186,16 +203,16 @@ def _map_row(ds, axes):
                     label=f"tolerance ({a['tolerance_control_rms_deg']:g} deg RMS)")
     out = ds["tracked_rms"].sel(tracked=output)
     _log_panel(axes[1], x, {m: out.sel(model=m).values for m in others},
-               f"{output} RMS difference\nto {ref} [{unit}]")
+               f"{_output_name(output)}: RMS\ndifference to {ref} [{unit}]")
     own = ds["tracking_error_rms"].sel(tracked=output, model=ref).values
     if np.any(np.isfinite(own) & (own > 0)):
         axes[1].plot(x, own, color="k", linestyle=":", marker=".",
-                     label=f"{ref}'s own {output} error to the target (RMS)")
+                     label="the reference's own error to the target (RMS; middle panels)")
     for m in [str(v) for v in ds["model"].values]:
         s = ds["seconds"].sel(model=m).values
         ok = conv.sel(model=m).values
         color = MODEL_COLORS.get(m, "k")
-        axes[2].plot(x, s, color=color, marker="o", label=m)
+        axes[2].plot(x, s, label=m, **_model_style(m))
         if (~ok).any():
             axes[2].plot(x[~ok], s[~ok], linestyle="none", marker="o", markersize=9,
                          markerfacecolor="white", markeredgecolor=color,
