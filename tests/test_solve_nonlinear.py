@@ -193,6 +193,36 @@ def test_exact_blocks_converge_fast_to_the_gauss_newton_solution(v60_slalom):
     assert np.abs(ex.u - gn.u).max() < 1e-7
 
 
+def test_segment_hessian_blocks_are_close_to_exact_and_reach_the_same_solution(v60_slalom):
+    """M3's blocks with the model's second derivatives of each segment's first stage (and each
+    stage's costates): they differ from the exact blocks only by how those derivatives vary
+    along a segment (40 ms here), far less than the Gauss-Newton blocks do (measured: 0.11 % of
+    the largest entry against 17 %); Newton converges as fast, to the same J. (Not for M4: its
+    second derivatives vary with the blade azimuth, 1.8 rad over such a segment: 2 % measured.)
+    """
+    from rotorstudy.shooting import MultipleShooting
+
+    c, lin, m2 = v60_slalom
+    prob = solve.build_problem(c, "short_slalom", "M3", lin)
+    out = {}
+    for method in ("exact", "segment_hessian"):
+        ms = MultipleShooting(prob, NS, NI, jacobian=method, max_iterations=30)
+        Z = solve.warm_start_nodes(prob, m2, ms.t_nodes)
+        out[method] = (ms.blocks(Z)[0], ms.blocks(Z, method="gauss_newton")[0], ms.solve(Z))
+    G, Ggn, ex = out["exact"]
+    Gs, _, seg = out["segment_hessian"]
+    scale = np.abs(G).max()
+    err_seg = np.abs(Gs - G).max() / scale
+    err_gn = np.abs(Ggn - G).max() / scale
+    print(f"segment-Hessian blocks off by {err_seg:.2e}, Gauss-Newton by {err_gn:.2e}; "
+          f"iterations {seg.nit} (exact {ex.nit})")
+    assert 0.0 < err_seg < 1e-2 * err_gn, (err_seg, err_gn)
+    assert ex.success and seg.success, (ex.message, seg.message)
+    assert seg.nit <= ex.nit + 1
+    assert seg.cost == pytest.approx(ex.cost, rel=1e-9)
+    assert np.abs(seg.u - ex.u).max() < 1e-7
+
+
 def test_gauss_newton_and_fd_blocks_reach_the_same_solution(cfg, hover_linear, m2, m4):
     """The residual is exact in both modes: the fixed point is the same to the tolerance."""
     prob, gn, fd, Z0 = _nl_problem(cfg, hover_linear, m2)

@@ -34,8 +34,9 @@ from .layout import N_CONTROLS, P_H, P_MODEL, P_NI, WS_DU
 
 #: tasks of :func:`segments`
 ENDS, VARIATIONAL, FD, TRAJECTORY = 0, 1, 2, 3
-#: Jacobian modes of a stage: none, Gauss-Newton (nonlinear dynamics), exact
-NO_JACOBIAN, GAUSS_NEWTON, EXACT = 0, 1, 2
+#: Jacobian modes of a stage: none, Gauss-Newton (nonlinear dynamics), exact, exact but with
+#: the model's second derivatives of a segment's first stage (nonlinear dynamics)
+NO_JACOBIAN, GAUSS_NEWTON, EXACT, SEGMENT_HESSIAN = 0, 1, 2, 3
 
 
 @njit

@@ -26,7 +26,13 @@ derivatives at every stage, and the control law's sensitivity from the implicit-
 on dH/du = 0 with H_uu = (lambda^T f)_uu + lambda_CO R. Limit of the exact mode: near hover the
 model depends on the in-plane advance ratio mu = |v| (wake skew), a cone at mu = 0, so second
 derivatives there are ill-defined; the blocks of the short hover bob-up are within 7e-4 of
-central differences (measured), still enough for 5-6 Newton iterations.
+central differences (measured), still enough for 5-6 Newton iterations. Mode 3 (segment Hessian)
+is mode 2 with the model's second derivatives T = d2 f / d(X, U)2 of a segment's first stage
+kept for the whole segment (weighted by each stage's own costates, W = sum_i lambda_i T_i):
+one second-derivative evaluation per segment instead of one per RK4 stage. Assumption: T varies
+little over a segment. It holds for M3, whose passage-averaged model does not depend on the
+blade azimuth (measured on 40 ms segments: blocks within 0.11 % of exact, Gauss-Newton 17 %);
+not for M4, whose second derivatives turn with the blades (2 % on the same segments).
 """
 import numpy as np
 
@@ -44,7 +50,10 @@ from .tracking import reduced_product, tracking_product, tracking_rhs, workspace
 # workspace layout (after the shared dU and tracking slots, rotorstudy.kernels.layout)
 WS_ROTOR = WS_TRACK + WS_TRACK_LEN   # M3's rotor warm start and chord Jacobian (ROTOR_WS)
 WS_HESS = WS_ROTOR + ROTOR_WS        # the control law's Hessian estimate (4 x 4)
-WS_JG = WS_HESS + 16                 # Jacobian of the model part of z' (N x N), then D Phi
+WS_TSET = WS_HESS + 16               # 1 once the segment's second derivatives T are set
+WS_JG = WS_TSET + 1                  # Jacobian of the model part of z' (N x N), then the
+#                                      segment's second derivatives T (n x (n+4) x (n+4),
+#                                      mode 3), then D Phi
 
 #: relative forward-difference step of the second derivatives in the exact blocks: truncation
 #: error ~ step relative, rounding and M3's rotor-solve noise (scaled residual 1e-12) ~ 1e-12 /
@@ -65,7 +74,12 @@ def _unpack(P):
 def start(P, N):
     """A segment's workspace with its warm starts: dU = 0, no Hessian estimate, no rotor
     Jacobian, M3's rotor at its trim state."""
-    ws = np.zeros(WS_JG + N * N + N_REDUCED * N)
+    n = (N - 2) // 2
+    m = n + N_CONTROLS
+    # only the slots before Jg need zeros: Jg and D Phi are written before they are read, T
+    # is guarded by its flag (np.empty: no memset of M4's 105 kB of T at every segment start)
+    ws = np.empty(WS_JG + N * N + n * m * m + N_REDUCED * N)
+    ws[:WS_JG] = 0.0
     orot = int(P[P_OFF_ROT])
     for i in range(6):
         ws[WS_ROTOR + i] = P[orot + i]
@@ -104,18 +118,18 @@ def stage(z, t, tg, P, ws, out, mode):
     tracking_rhs(z, tg, P, n, Q, R, du, out, e, g, Hs)
     out[2 * n + 1] = 0.0
     if mode != 0:
-        _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg, mode)
+        _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg, ws, mode)
 
 
 @njit
-def _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg, mode):
+def _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg, ws, mode):
     """Jg (N x N): the model part of dz'/dz (the tracking part is added in :func:`product`).
 
     Partial derivatives at fixed dU (Jd) and with respect to dU (Ju, N x 4); the control law's
     sensitivity dU_z (4 x N) from dH/du = 0:  A dU_z = -[Phi_ux, 0, f_u^T, R dU] with
     A = H_uu = Phi_uu + lco R. Then Jg = Jd + Ju dU_z. Gauss-Newton (mode 1): Phi = 0, so
     A = lco R and dU_z = -(lco R)^-1 [0, 0, f_u^T, R dU] (f_u held fixed); exact (mode 2):
-    Phi = the second derivatives of lambda^T f (:func:`_lagrangian_hessian`).
+    Phi = the second derivatives of lambda^T f (:func:`_second_derivatives`).
     """
     N = 2 * n + 2
     lco = z[2 * n + 1]
@@ -126,8 +140,8 @@ def _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg
     Ju = np.zeros((N, N_CONTROLS))
     A = np.zeros((N_CONTROLS, N_CONTROLS))
     rhs_u = np.zeros((N_CONTROLS, N))
-    if mode == 2:
-        W = _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu)
+    if mode >= 2:
+        W = _second_derivatives(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu, ws, mode)
         for i in range(n):
             for m in range(n):
                 Jd[n + 1 + i, m] = -W[i, m]                  # -(lambda^T f)_xx
@@ -154,6 +168,28 @@ def _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg
 
 
 @njit
+def _second_derivatives(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu, ws, mode):
+    """W (n + 4, n + 4) = the second derivatives of lambda^T f over (X, U), sum_i lambda_i T_i,
+    with the second derivatives T of f at this stage (mode 2) or at the segment's first stage
+    (mode 3: computed there and kept in the workspace)."""
+    m = n + N_CONTROLS
+    N = 2 * n + 2
+    o = WS_JG + N * N
+    T = ws[o:o + n * m * m].reshape((n, m, m))
+    if mode == 2 or ws[WS_TSET] == 0.0:
+        _model_second_derivatives(X, U, t, n, model, Pac, n_az, rotor, fx, fu, T)
+        ws[WS_TSET] = 1.0
+    W = np.zeros((m, m))
+    for i in range(n):
+        li = z[n + 1 + i]
+        if li != 0.0:
+            for a in range(m):
+                for b in range(m):
+                    W[a, b] += li * T[i, a, b]
+    return W
+
+
+@njit
 def product(z, P, ws, Phi, K, mode):
     """K = (dz'/dz) Phi: the model part Jg Phi plus the tracking terms."""
     n = int(P[P_N])
@@ -167,53 +203,12 @@ def product(z, P, ws, Phi, K, mode):
 
 
 @njit
-def _phi_gradient(fx, fu, z, n, g):
-    """g = [f_x^T lambda_x; f_u^T lambda_x] (n + 4), the gradient of lambda^T f."""
-    for j in range(n):
-        s = 0.0
-        for i in range(n):
-            s += fx[i, j] * z[n + 1 + i]
-        g[j] = s
-    for c in range(N_CONTROLS):
-        s = 0.0
-        for i in range(n):
-            s += fu[i, c] * z[n + 1 + i]
-        g[n + c] = s
-
-
-@njit
-def _kinematic_gradient(X, z, n, g):
-    """Gradient over the 12 body states of lambda^T (kinematic rows 6-11), from the exact
-    kinematic Jacobian columns (:func:`rotorstudy.kernels.models._kinematic_column`)."""
-    K = np.empty((N_REDUCED, N_REDUCED))
+def _state_second_derivatives(X, U, t, n, model, Pac, n_az, rotor, fx, fu, T):
+    """The state columns T[:, :, j] of :func:`_model_second_derivatives`."""
+    K0 = np.empty((N_REDUCED, N_REDUCED))
+    K1 = np.empty((N_REDUCED, N_REDUCED))
     for j in range(N_REDUCED):
-        _kinematic_column(X, j, K)
-    for j in range(N_REDUCED):
-        s = 0.0
-        for i in range(6, N_REDUCED):
-            s += K[i, j] * z[n + 1 + i]
-        g[j] = s
-
-
-@njit
-def _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu):
-    """Second derivatives W (n + 4, n + 4) of phi = lambda_x^T f(X, U) over (X, U).
-
-    Forward differences of phi's exact (complex-step) gradient, one direction at a time: a
-    state direction costs one f_x, f_u evaluation, a control direction one f_u (its f_x part
-    comes from symmetry). The kinematics-only states (psi, x, y, h) enter through the
-    kinematic rows alone, so their columns are differences of the kinematic gradient (nonzero
-    for psi only). Symmetrised. M3's rotor warm start is copied, so these evaluations do not
-    change the integration's own warm starts.
-    """
-    m = n + N_CONTROLS
-    W = np.zeros((m, m))
-    g0 = np.empty(m)
-    g1 = np.empty(m)
-    _phi_gradient(fx, fu, z, n, g0)
-    k0 = np.empty(N_REDUCED)
-    k1 = np.empty(N_REDUCED)
-    _kinematic_gradient(X, z, n, k0)
+        _kinematic_column(X, j, K0)
     rc = np.empty(rotor.shape[0])
     Xp = X.copy()
     for j in range(n):
@@ -221,16 +216,40 @@ def _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu):
         Xp[j] = X[j] + d
         d = Xp[j] - X[j]
         if _KINEMATIC_ONLY[j]:
-            _kinematic_gradient(Xp, z, n, k1)
-            for i in range(N_REDUCED):
-                W[i, j] = (k1[i] - k0[i]) / d
+            for k in range(N_REDUCED):
+                _kinematic_column(Xp, k, K1)
+            for i in range(6, N_REDUCED):
+                for k in range(N_REDUCED):
+                    T[i, k, j] = (K1[i, k] - K0[i, k]) / d
         else:
             rc[:] = rotor
             f1, fx1, fu1 = nonlinear_jacobians(Xp, U, t, Pac, model, n_az, rc)
-            _phi_gradient(fx1, fu1, z, n, g1)
-            for i in range(m):
-                W[i, j] = (g1[i] - g0[i]) / d
+            for i in range(n):
+                for k in range(n):
+                    T[i, k, j] = (fx1[i, k] - fx[i, k]) / d
+                for c in range(N_CONTROLS):
+                    T[i, n + c, j] = (fu1[i, c] - fu[i, c]) / d
         Xp[j] = X[j]
+
+
+@njit
+def _model_second_derivatives(X, U, t, n, model, Pac, n_az, rotor, fx, fu, T):
+    """T (n, n + 4, n + 4): second derivatives of f over (X, U), T[i, a, b] = d2 f_i / da db.
+
+    Forward differences (relative step FD2_STEP) of the exact (complex-step) Jacobians, one
+    direction at a time: a state direction costs one f_x, f_u evaluation, a control direction
+    one f_u (its state part from symmetry). The kinematics-only states (psi, x, y, h) enter
+    through the kinematic rows alone, so their columns are differences of the kinematic Jacobian
+    columns (nonzero for psi only). Symmetrised in (a, b). M3's rotor warm start is copied, so
+    these evaluations do not change the integration's own warm starts.
+    """
+    m = n + N_CONTROLS
+    for i in range(n):
+        for a in range(m):
+            for b in range(m):
+                T[i, a, b] = 0.0
+    _state_second_derivatives(X, U, t, n, model, Pac, n_az, rotor, fx, fu, T)
+    rc = np.empty(rotor.shape[0])
     Up = U.copy()
     for c in range(N_CONTROLS):
         d = FD2_STEP * max(1.0, abs(U[c]))
@@ -238,17 +257,15 @@ def _lagrangian_hessian(X, U, t, z, n, model, Pac, n_az, rotor, fx, fu):
         d = Up[c] - U[c]
         rc[:] = rotor
         fu1 = nonlinear_fu(X, Up, t, Pac, model, n_az, rc)
-        for a in range(N_CONTROLS):
-            s = 0.0
-            for i in range(n):
-                s += fu1[i, a] * z[n + 1 + i]
-            W[n + a, n + c] = (s - g0[n + a]) / d
-        for j in range(n):
-            W[j, n + c] = W[n + c, j]                # (lambda^T f)_xu = (lambda^T f)_ux^T
+        for i in range(n):
+            for a in range(N_CONTROLS):
+                T[i, n + a, n + c] = (fu1[i, a] - fu[i, a]) / d
+            for j in range(n):
+                T[i, j, n + c] = T[i, n + c, j]      # f_xu = f_ux^T
         Up[c] = U[c]
-    for a in range(m):
-        for b in range(a + 1, m):
-            v = 0.5 * (W[a, b] + W[b, a])
-            W[a, b] = v
-            W[b, a] = v
-    return W
+    for i in range(n):
+        for a in range(m):
+            for b in range(a + 1, m):
+                v = 0.5 * (T[i, a, b] + T[i, b, a])
+                T[i, a, b] = v
+                T[i, b, a] = v

@@ -100,7 +100,7 @@ class NonlinearDynamics:
     """
 
     linear = False
-    block_modes = ("gauss_newton", "exact")
+    block_modes = ("gauss_newton", "exact", "segment_hessian")
 
     def __init__(self, model, aircraft, x_trim, u_trim, rotor_trim, warm_start_model,
                  n_azimuth=2):

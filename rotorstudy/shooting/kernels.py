@@ -12,7 +12,8 @@ from rotorstudy.kernels import layout, segments
 _E2 = np.empty((0, 0))
 _E3 = np.empty((0, 0, 0))
 #: block method -> Jacobian mode of a stage
-_MODES = {"gauss_newton": segments.GAUSS_NEWTON, "exact": segments.EXACT}
+_MODES = {"gauss_newton": segments.GAUSS_NEWTON, "exact": segments.EXACT,
+          "segment_hessian": segments.SEGMENT_HESSIAN}
 
 
 class SegmentKernels:

@@ -15,7 +15,9 @@ The BNDSCO procedure of the paper (§III) with a modern Newton method:
   derivatives by differences of exact first derivatives), or from the same variational
   equations without the costate-weighted second derivatives of the model
   (``jacobian="gauss_newton"``, the nonlinear models only: the Gauss–Newton method of SQP,
-  linearly convergent to the exact solution, since the residual stays exact), or by forward
+  linearly convergent to the exact solution, since the residual stays exact), or with the
+  model's second derivatives of each segment's first stage (``jacobian="segment_hessian"``, the
+  nonlinear models: one second-derivative evaluation per segment), or by forward
   differences of the segment integration (``jacobian="fd"``, the paper's way: N extra
   integrations of every segment). All segments are computed by one numba call per Jacobian,
   in parallel over segments (:class:`rotorstudy.shooting.kernels.SegmentKernels`).
@@ -45,8 +47,8 @@ from rotorstudy.shooting.system import BlockSystem
 
 log = logging.getLogger(__name__)
 
-JACOBIANS = ("exact", "gauss_newton", "fd")
-FALLBACKS = (None, "exact", "fd")
+JACOBIANS = ("exact", "segment_hessian", "gauss_newton", "fd")
+FALLBACKS = (None, "exact", "segment_hessian", "fd")
 #: relative floor of the component scales, within their group (states, cost, costates)
 REL_SCALE_FLOOR = 1e-3
 #: absolute floor of the component scales
@@ -65,9 +67,9 @@ class MultipleShooting:
         Number of shooting segments NS (nodes: NS + 1).
     ni : int
         RK4 steps per segment NI.
-    jacobian : {'exact', 'gauss_newton', 'fd'}, optional
-        Segment blocks from the variational equations (default ``exact``; ``gauss_newton`` for
-        the nonlinear models) or by forward differences.
+    jacobian : {'exact', 'segment_hessian', 'gauss_newton', 'fd'}, optional
+        Segment blocks from the variational equations (default ``exact``; ``segment_hessian``
+        and ``gauss_newton`` for the nonlinear models) or by forward differences.
     tol : float, optional
         Convergence tolerance on the scaled maximum norm of the Newton correction [-].
     max_iterations : int, optional
@@ -86,7 +88,7 @@ class MultipleShooting:
     permc_spec : str, optional
         SuperLU column ordering (default ``"NATURAL"``: with the almost-block-diagonal row order
         this keeps all fill inside the band).
-    fallback : {None, 'exact', 'fd'}, optional
+    fallback : {None, 'exact', 'segment_hessian', 'fd'}, optional
         With ``jacobian="gauss_newton"``: the blocks to continue with when Gauss-Newton stalls
         (:class:`rotorstudy.shooting.newton.BlockSwitch`). The result's ``jacobian`` then reads
         ``"gauss_newton+exact"`` (or ``+fd``) and ``extras["switched_at"]`` gives the iteration.

@@ -277,16 +277,19 @@ properties:
         description: >-
           segment Jacobian blocks of M3 and M4, gauss_newton (variational equations without the
           costate-weighted second derivatives of the model; linear convergence), exact (with
-          them, by differences of exact first derivatives; quadratic convergence, several times
-          dearer per iteration) or fd (forward differences, the paper's way); one for both
-          models or a mapping per model, e.g. {M3: exact, M4: gauss_newton}
+          them, by differences of exact first derivatives at every RK4 stage; quadratic
+          convergence, several times dearer per iteration), segment_hessian (with the second
+          derivatives of each segment's first stage, weighted by each stage's costates: for
+          M3, whose passage-averaged model does not depend on the blade azimuth) or fd (forward
+          differences, the paper's way); one for both models or a mapping per model, e.g.
+          {M3: segment_hessian, M4: gauss_newton}
         oneOf:
-          - enum: [gauss_newton, exact, fd]
+          - enum: [gauss_newton, exact, segment_hessian, fd]
           - type: object
             additionalProperties: false
             properties:
-              M3: {enum: [gauss_newton, exact, fd]}
-              M4: {enum: [gauss_newton, exact, fd]}
+              M3: {enum: [gauss_newton, exact, segment_hessian, fd]}
+              M4: {enum: [gauss_newton, exact, segment_hessian, fd]}
       nonlinear_reuse:
         description: >-
           as reuse, for M3 and M4 (default: reuse); Gauss-Newton blocks converge as fast when kept
@@ -300,7 +303,7 @@ properties:
           below 0.01, or the residual down less than 2x in two iterations, once it is below
           1e-3 of the initial one), or where it would be declared diverged; none to never
           switch (default exact)
-        enum: [exact, fd, none]
+        enum: [exact, segment_hessian, fd, none]
       nonlinear_broyden:
         description: as broyden, for M3 and M4 (default broyden; needs nonlinear_reuse >= 1)
         type: boolean
