@@ -69,13 +69,13 @@ solve:
   tolerance: 1.0e-8
   max_iterations: 40
   jacobian: exact
-  reuse: 0
+  reuse: 10               # as the full study (config/config.yaml)
   broyden: false
   reduced: exact
   damping:
     initial: 1.0
     minimum: 1.0e-4
-  nonlinear_jacobian: {M3: exact, M4: gauss_newton}
+  nonlinear_jacobian: {M3: segment_hessian, M4: gauss_newton}
   nonlinear_fallback: exact
   nonlinear_reuse: 4
   nonlinear_broyden: true

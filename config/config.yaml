@@ -68,15 +68,22 @@ solve:
   tolerance: 1.0e-8       # scaled maximum norm of the Newton correction
   max_iterations: 40
   jacobian: exact         # exact (variational equations) | fd (forward differences, the paper's)
-  # M3, M4 blocks: gauss_newton (variational, no 2nd derivatives) | exact (with them) | fd; per
-  # model here: an exact M3 iteration costs about 1.5 Gauss-Newton ones and converges
-  # quadratically (5-7 iterations measured), an exact M4 iteration about 4 (its rotor states
-  # add to the second derivatives); Gauss-Newton M4 switches to exact blocks near the solution
-  nonlinear_jacobian: {M3: exact, M4: gauss_newton}
+  # M3, M4 blocks: gauss_newton (variational, no 2nd derivatives) | exact (with them at every
+  # RK4 stage) | segment_hessian (with those of each segment's first stage) | fd; per model
+  # here: M3's passage-averaged model does not depend on the blade azimuth, so its second
+  # derivatives of a segment's start serve the whole segment (blocks 0.1 % from exact on 40 ms
+  # segments; the same iterations as exact, at about the cost of a residual more); an exact M4
+  # iteration costs about 4 Gauss-Newton ones (its second derivatives turn with the blades);
+  # Gauss-Newton M4 switches to exact blocks near the solution
+  nonlinear_jacobian: {M3: segment_hessian, M4: gauss_newton}
   nonlinear_fallback: exact
   nonlinear_reuse: 4      # M3, M4: keep the Gauss-Newton blocks up to 4 iterations ...
   nonlinear_broyden: true # ... with Broyden updates (as fast per iteration count, half the cost)
-  reuse: 0                # iterations that may keep the Jacobian blocks (0: full Newton)
+  # M1, M2: keep the blocks and LU factors up to 10 iterations (simplified Newton). A linear
+  # model's blocks change only through the weak nonlinearity of the cost (psi_dot, the cost
+  # quadrature), so one rebuild per solve usually serves: the same solution (J to 1e-12), one or
+  # two more iterations that cost a residual each instead of a full rebuild (0: full Newton)
+  reuse: 10
   broyden: false
   reduced: exact          # psi_dot of the cost from the full state (exact) | linearised
   damping:

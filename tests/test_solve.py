@@ -192,7 +192,7 @@ def test_models_m3_m4_in_a_grid_are_built():
      r"add M1 NS999 NI4"),
     (lambda c: c["maneuvers"]["turn"].update(weights={"q": {"psi": -1.0}}),
      r"maneuvers\.turn\.weights\.q\.psi"),
-    (lambda c: c["solve"].update(broyden=True), r"solve\.broyden"),
+    (lambda c: c["solve"].update(broyden=True, reuse=0), r"solve\.broyden"),
 ])
 def test_cross_reference_errors(mutate, match):
     cfg = copy.deepcopy(CI)
