@@ -75,7 +75,7 @@ solve:
   damping:
     initial: 1.0
     minimum: 1.0e-4
-  nonlinear_jacobian: {M3: segment_hessian, M4: gauss_newton}
+  nonlinear_jacobian: {M3: segment_hessian, M4: segment_hessian}
   nonlinear_fallback: exact
   nonlinear_reuse: 4
   nonlinear_broyden: true

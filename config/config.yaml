@@ -69,15 +69,15 @@ solve:
   max_iterations: 40
   jacobian: exact         # exact (variational equations) | fd (forward differences, the paper's)
   # M3, M4 blocks: gauss_newton (variational, no 2nd derivatives) | exact (with them at every
-  # RK4 stage) | segment_hessian (with those of each segment's first stage) | fd; per model
-  # here: M3's passage-averaged model does not depend on the blade azimuth, so its second
-  # derivatives of a segment's start serve the whole segment (blocks 0.1 % from exact on 40 ms
-  # segments; the same iterations as exact, at about the cost of a residual more); an exact M4
-  # iteration costs about 4 Gauss-Newton ones (its second derivatives turn with the blades);
-  # Gauss-Newton M4 switches to exact blocks near the solution
-  nonlinear_jacobian: {M3: segment_hessian, M4: gauss_newton}
+  # RK4 stage) | segment_hessian (with those of each segment's first stage) | fd. Measured at
+  # NS300 from the study's starts: segment_hessian converges in as many iterations as exact
+  # (M3 bob-up 5, slalom 7 against 6; M4 bob-up 5) at a Gauss-Newton iteration's cost (an exact
+  # M3 iteration costs about 2, an exact M4 one about 5); Gauss-Newton M4 needs 13 (bob-up) and 16
+  # (turn) iterations against 5 and 9. The blocks are 0.1 % (M3) and 2 % (M4, whose second
+  # derivatives turn with the blades) from exact on 40 ms segments
+  nonlinear_jacobian: {M3: segment_hessian, M4: segment_hessian}
   nonlinear_fallback: exact
-  nonlinear_reuse: 4      # M3, M4: keep the Gauss-Newton blocks up to 4 iterations ...
+  nonlinear_reuse: 4      # M3, M4: keep the blocks up to 4 iterations ...
   nonlinear_broyden: true # ... with Broyden updates (as fast per iteration count, half the cost)
   # M1, M2: keep the blocks and LU factors up to 10 iterations (simplified Newton). A linear
   # model's blocks change only through the weak nonlinearity of the cost (psi_dot, the cost

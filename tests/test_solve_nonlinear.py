@@ -57,10 +57,11 @@ def m4(cfg, hover_linear, m2):
 def test_m4_from_m2_converges_and_is_optimal(m4, m2, hover_linear):
     a = m4.attrs
     assert a["converged"] == 1, a["message"]
-    assert a["model"] == "M4" and a["jacobian"] == "gauss_newton"
+    assert a["model"] == "M4" and a["jacobian"] == "segment_hessian"     # config/ci.yaml
     assert a["start"].startswith("warm:")
-    # Gauss-Newton converges linearly: measured 13 iterations, residual falling ~5x per iteration
-    assert a["iterations"] <= 20
+    # segment_hessian blocks: Newton's quadratic convergence; measured 5 iterations (Gauss-Newton
+    # took 13, the residual falling ~5x per iteration)
+    assert a["iterations"] <= 8
     # necessary conditions on the integration grid, jumps and boundary conditions
     assert float(np.abs(m4.hamiltonian_gradient).max()) < 1e-6
     assert a["max_jump"] < 1e-7 and a["max_boundary"] < 1e-7
@@ -197,8 +198,9 @@ def test_segment_hessian_blocks_are_close_to_exact_and_reach_the_same_solution(v
     """M3's blocks with the model's second derivatives of each segment's first stage (and each
     stage's costates): they differ from the exact blocks only by how those derivatives vary
     along a segment (40 ms here), far less than the Gauss-Newton blocks do (measured: 0.11 % of
-    the largest entry against 17 %); Newton converges as fast, to the same J. (Not for M4: its
-    second derivatives vary with the blade azimuth, 1.8 rad over such a segment: 2 % measured.)
+    the largest entry against 17 %); Newton converges as fast, to the same J. (M4's second
+    derivatives turn with the blades, 1.8 rad over such a segment: 2 % measured; its Newton
+    histories still equal the exact blocks' on the study's NS300 bob-up.)
     """
     from rotorstudy.shooting import MultipleShooting
 

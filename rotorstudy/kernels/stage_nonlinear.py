@@ -30,9 +30,10 @@ central differences (measured), still enough for 5-6 Newton iterations. Mode 3 (
 is mode 2 with the model's second derivatives T = d2 f / d(X, U)2 of a segment's first stage
 kept for the whole segment (weighted by each stage's own costates, W = sum_i lambda_i T_i):
 one second-derivative evaluation per segment instead of one per RK4 stage. Assumption: T varies
-little over a segment. It holds for M3, whose passage-averaged model does not depend on the
-blade azimuth (measured on 40 ms segments: blocks within 0.11 % of exact, Gauss-Newton 17 %);
-not for M4, whose second derivatives turn with the blades (2 % on the same segments).
+little over a segment. M3's passage-averaged model does not depend on the blade azimuth
+(measured on 40 ms segments: blocks within 0.11 % of exact, Gauss-Newton 17 %); M4's second
+derivatives turn with the blades (2 % on the same segments), still close enough that Newton
+converges as with exact blocks (measured: the same residual history on the NS300 bob-up).
 """
 import numpy as np
 

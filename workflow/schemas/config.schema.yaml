@@ -279,8 +279,8 @@ properties:
           costate-weighted second derivatives of the model; linear convergence), exact (with
           them, by differences of exact first derivatives at every RK4 stage; quadratic
           convergence, several times dearer per iteration), segment_hessian (with the second
-          derivatives of each segment's first stage, weighted by each stage's costates: for
-          M3, whose passage-averaged model does not depend on the blade azimuth) or fd (forward
+          derivatives of each segment's first stage, weighted by each stage's costates; as
+          few iterations as exact at about a Gauss-Newton iteration's cost) or fd (forward
           differences, the paper's way); one for both models or a mapping per model, e.g.
           {M3: segment_hessian, M4: gauss_newton}
         oneOf:
