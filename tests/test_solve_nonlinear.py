@@ -57,10 +57,11 @@ def m4(cfg, hover_linear, m2):
 def test_m4_from_m2_converges_and_is_optimal(m4, m2, hover_linear):
     a = m4.attrs
     assert a["converged"] == 1, a["message"]
-    assert a["model"] == "M4" and a["jacobian"] == "gauss_newton"
+    assert a["model"] == "M4" and a["jacobian"] == "segment_hessian"     # config/ci.yaml
     assert a["start"].startswith("warm:")
-    # Gauss-Newton converges linearly: measured 13 iterations, residual falling ~5x per iteration
-    assert a["iterations"] <= 20
+    # segment_hessian blocks: Newton's quadratic convergence; measured 5 iterations (Gauss-Newton
+    # took 13, the residual falling ~5x per iteration)
+    assert a["iterations"] <= 8
     # necessary conditions on the integration grid, jumps and boundary conditions
     assert float(np.abs(m4.hamiltonian_gradient).max()) < 1e-6
     assert a["max_jump"] < 1e-7 and a["max_boundary"] < 1e-7
@@ -191,6 +192,37 @@ def test_exact_blocks_converge_fast_to_the_gauss_newton_solution(v60_slalom):
     assert ex.nit <= 5 and ex.nit < gn.nit
     assert ex.cost == pytest.approx(gn.cost, rel=1e-9)
     assert np.abs(ex.u - gn.u).max() < 1e-7
+
+
+def test_segment_hessian_blocks_are_close_to_exact_and_reach_the_same_solution(v60_slalom):
+    """M3's blocks with the model's second derivatives of each segment's first stage (and each
+    stage's costates): they differ from the exact blocks only by how those derivatives vary
+    along a segment (40 ms here), far less than the Gauss-Newton blocks do (measured: 0.11 % of
+    the largest entry against 17 %); Newton converges as fast, to the same J. (M4's second
+    derivatives turn with the blades, 1.8 rad over such a segment: 2 % measured; its Newton
+    histories still equal the exact blocks' on the study's NS300 bob-up.)
+    """
+    from rotorstudy.shooting import MultipleShooting
+
+    c, lin, m2 = v60_slalom
+    prob = solve.build_problem(c, "short_slalom", "M3", lin)
+    out = {}
+    for method in ("exact", "segment_hessian"):
+        ms = MultipleShooting(prob, NS, NI, jacobian=method, max_iterations=30)
+        Z = solve.warm_start_nodes(prob, m2, ms.t_nodes)
+        out[method] = (ms.blocks(Z)[0], ms.blocks(Z, method="gauss_newton")[0], ms.solve(Z))
+    G, Ggn, ex = out["exact"]
+    Gs, _, seg = out["segment_hessian"]
+    scale = np.abs(G).max()
+    err_seg = np.abs(Gs - G).max() / scale
+    err_gn = np.abs(Ggn - G).max() / scale
+    print(f"segment-Hessian blocks off by {err_seg:.2e}, Gauss-Newton by {err_gn:.2e}; "
+          f"iterations {seg.nit} (exact {ex.nit})")
+    assert 0.0 < err_seg < 1e-2 * err_gn, (err_seg, err_gn)
+    assert ex.success and seg.success, (ex.message, seg.message)
+    assert seg.nit <= ex.nit + 1
+    assert seg.cost == pytest.approx(ex.cost, rel=1e-9)
+    assert np.abs(seg.u - ex.u).max() < 1e-7
 
 
 def test_gauss_newton_and_fd_blocks_reach_the_same_solution(cfg, hover_linear, m2, m4):
