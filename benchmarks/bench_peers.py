@@ -411,8 +411,8 @@ def peers_for(model, lin):
              Rotorstudy(build(cfg_exact, model, lin), cfg_exact, model, "exact"),
              BVP(prob, model, analytic=True), BVP(prob, model, analytic=False)]
     if ca is None:
-        print("  CasADi is not installed (pip install '.[peers]'): skipping the CasADi + IPOPT "
-              "peer")
+        print("  CasADi is not installed (pip install '.[peers]'): skipping the CasADi "
+              "peers (IPOPT, OSQP)")
     else:
         peers += [Casadi(prob, model, "ipopt"), Casadi(prob, model, "osqp")]
     return peers
@@ -426,8 +426,11 @@ def atomic_write(path, write):
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
     try:
         write(tmp)
+        os.chmod(tmp, 0o666 & ~umask)                  # mkstemp's 0600 -> the usual mode
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -463,6 +466,16 @@ def table_md(rows):
     return "\n".join(lines)
 
 
+def numba_cache_state():
+    """How many numba cache index files NUMBA_CACHE_DIR held (before the first solve)."""
+    where = os.environ.get("NUMBA_CACHE_DIR")
+    if not where:
+        return "numba cache: default location (__pycache__)"
+    count = sum(1 for _ in Path(where).rglob("*.nbi")) if Path(where).is_dir() else 0
+    return (f"numba cache {where}: {count} index files at the start"
+            + (" (warm: the first call loads)" if count else " (cold: the first call compiles)"))
+
+
 def provenance(args):
     try:
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, text=True,
@@ -475,7 +488,7 @@ def provenance(args):
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     return (f"{datetime.datetime.now():%Y-%m-%d %H:%M}, {os.cpu_count()} cores "
             f"({platform.processor() or platform.machine()}), load average {load:.1f} at the end; "
-            f"git {commit}; {versions}; {args.rounds} rounds")
+            f"git {commit}; {versions}; {args.rounds} rounds; {args.cache_state}")
 
 
 def write_md(rows, args, path):
@@ -519,12 +532,13 @@ def write_figure(rows, path):
         ax.set_yticks(y, [r["method"] for r in sub], fontsize=8)
         ax.invert_yaxis()
         ax.set_xscale("log")
-        ax.set_xlim(min(r["min_s"] for r in sub) / 2, max(med) * 30)
+        ax.set_xlim(min(r["min_s"] for r in sub) / 2, max(med) * 12)
         ax.set_xlabel("wall time of the solve [s] (median; | = min)")
         ax.set_title(f"{model}", fontsize=10)
         ax.grid(axis="x", which="both", alpha=0.3)
     fig.suptitle(f"Bob-up NS{NS}-NI{NI}, reduced: linear — rotorstudy vs peers; machine: "
-                 f"{os.cpu_count()} cores (shared), {datetime.date.today():%Y-%m-%d}", fontsize=11)
+                 f"{os.cpu_count()} cores (shared, load average {os.getloadavg()[0]:.1f}), "
+                 f"{datetime.date.today():%Y-%m-%d}", fontsize=11)
     fig.tight_layout()
     atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=130))
     plt.close(fig)
@@ -544,6 +558,7 @@ def main():
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--out", type=Path, default=OUT)
     args = ap.parse_args()
+    args.cache_state = numba_cache_state()
     lin = io.read_dataset(ROOT / "results" / "linear" / "hover.nc")
     rows = []
     for model in args.models:
