@@ -16,6 +16,7 @@ import numpy as np
 
 from rotorstudy.aircraft import load_aircraft
 from rotorstudy.config import Start
+from rotorstudy.inputs import check_solve_inputs
 from rotorstudy.maneuvers import PAPER_DEFAULTS
 from rotorstudy.ocp import load_linear_model, nonlinear_dynamics, problem_from_config
 from rotorstudy.shooting import MultipleShooting, interpolate_nodes
@@ -61,6 +62,35 @@ def solver_options(config):
         "damping_initial": float(damping.get("initial", 1.0)),
         "damping_min": float(damping.get("minimum", 1e-4)),
     }
+
+
+def shooting_options(config, model):
+    """Keyword arguments of :class:`rotorstudy.shooting.MultipleShooting` for ``model`` (the
+    ``nonlinear_*`` keys apply to M3 and M4, the others to M1 and M2).
+
+    Parameters
+    ----------
+    config : Mapping
+        Configuration with a ``solve`` section.
+    model : str
+        M1, M2, M3 or M4.
+
+    Returns
+    -------
+    dict
+    """
+    options = solver_options(config)
+    nonlinear = {k: options.pop("nonlinear_" + k)
+                 for k in ("jacobian", "reuse", "broyden", "fallback")}
+    if model in NONLINEAR_MODELS:
+        # the nonlinear models' blocks: Gauss-Newton variational equations (default), exact ones
+        # (with the model's second derivatives) or forward differences; one for both models or
+        # one per model
+        jac = nonlinear["jacobian"]
+        if isinstance(jac, dict):
+            nonlinear["jacobian"] = jac.get(model, "gauss_newton")
+        options.update(nonlinear)
+    return options
 
 
 def warm_start_nodes(problem, solution, t_nodes, A=None, B=None):
@@ -177,7 +207,15 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start=None, warm=None, 
     ------
     ValueError
         For an unknown manoeuvre, model or start method.
+    InputFileError
+        For an input that is not what this solve needs
+        (:func:`rotorstudy.inputs.check_solve_inputs`: the linear model or trim of another
+        flight, a warm start from another run, non-finite values, a trim file that does not
+        match the linear model).
     """
+    start = _checked_start(start, warm, maneuver_name)
+    # every input checked before any work: flight, model, run, finite values (issue 14)
+    check_solve_inputs(config, maneuver_name, model, linear_ds, trim_ds, warm, start)
     steps = [1.0] if continuation is None else [float(f) for f in continuation]
     if not steps or steps[-1] != 1.0 or any(b <= a for a, b in zip(steps, steps[1:])) or \
             steps[0] <= 0.0:
@@ -187,17 +225,7 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start=None, warm=None, 
         return _run_continuation(config, maneuver_name, model, ns, ni, linear_ds,
                                  _checked_start(start, warm, maneuver_name), warm, threads,
                                  trim_ds, steps)
-    options = solver_options(config)
-    nonlinear = {k: options.pop("nonlinear_" + k)
-                 for k in ("jacobian", "reuse", "broyden", "fallback")}
-    if model in NONLINEAR_MODELS:
-        # the nonlinear models' blocks: Gauss-Newton variational equations (default), exact ones
-        # (with the model's second derivatives) or forward differences; one for both models or
-        # one per model
-        jac = nonlinear["jacobian"]
-        if isinstance(jac, dict):
-            nonlinear["jacobian"] = jac.get(model, "gauss_newton")
-        options.update(nonlinear)
+    options = shooting_options(config, model)
     start = _checked_start(start, warm, maneuver_name)
     prob = build_problem(config, maneuver_name, model, linear_ds)
     names = prob.state_names

@@ -22,6 +22,7 @@ $defs:
     description: a name used in output paths (letters, digits, underscore)
     type: string
     pattern: "^[A-Za-z0-9_]+$"
+    maxLength: 64
   angle_deg:
     type: number
     minimum: -30
@@ -39,23 +40,35 @@ $defs:
     description: number of shooting segments NS [-]
     type: integer
     minimum: 1
-    maximum: 100000
+    maximum: 20000
   ni:
     description: RK4 steps per shooting segment NI [-]
     type: integer
     minimum: 1
     maximum: 1000
+  time:
+    description: a time of the manoeuvre [s]
+    type: number
+    minimum: 0
+    maximum: 600
+  profile_value:
+    description: a value of a user-defined target profile [config unit]
+    type: number
+    minimum: -1.0e+6
+    maximum: 1.0e+6
 
 properties:
   aircraft:
     description: path of the aircraft YAML file, relative to the working directory
     type: string
     minLength: 1
+    maxLength: 1024
 
   flights:
     description: trimmed flight conditions, by name; each name becomes results/trim/{name}.nc
     type: object
     minProperties: 1
+    maxProperties: 50
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties:
       type: object
@@ -84,14 +97,17 @@ properties:
         description: azimuth samples per blade passage for the harmonic-balance average [-]
         type: integer
         minimum: 2
+        maximum: 360
       tolerance:
         description: convergence tolerance on the scaled residual norm [-]
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-15
+        maximum: 1.0e-3
       max_iterations:
         description: Newton iteration limit [-]
         type: integer
         minimum: 1
+        maximum: 1000
       periodic:
         description: also compute the periodic trim of M4
         type: boolean
@@ -99,6 +115,7 @@ properties:
         description: RK4 steps per blade passage in the periodic trim [-]
         type: integer
         minimum: 4
+        maximum: 2000
 
   linearize:
     description: linearisation at trim and stability analysis (DESIGN section 5)
@@ -123,6 +140,8 @@ properties:
         description: flight conditions to linearise (names from flights)
         type: array
         minItems: 1
+        maxItems: 50
+        uniqueItems: true
         items: {$ref: "#/$defs/name"}
 
   validation:
@@ -144,10 +163,12 @@ properties:
         description: published linear model (YAML, Padfield's layout), relative to the working directory
         type: string
         minLength: 1
+        maxLength: 1024
       flight_test:
         description: flight-test trims (YAML), relative to the working directory
         type: string
         minLength: 1
+        maxLength: 1024
       n_azimuth:
         description: azimuth positions over one revolution for M, K, C [-]
         type: integer
@@ -162,6 +183,7 @@ properties:
         description: speeds of the derivative table (each one of speeds_kt) [kt]
         type: array
         minItems: 1
+        maxItems: 40
         items: {type: number, minimum: 0, maximum: 200}
 
   maneuvers:
@@ -171,6 +193,7 @@ properties:
       solver-only keys weights and terminal
     type: object
     minProperties: 1
+    maxProperties: 100
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties:
       type: object
@@ -191,22 +214,20 @@ properties:
         amplitude:
           description: "(Delta x)_max of Table 2 [m or deg]; user types: scale factor [-]"
           type: number
+          minimum: -1000
+          maximum: 1000
         t_entry:
           description: manoeuvre entry [s]
-          type: number
-          minimum: 0
+          $ref: "#/$defs/time"
         t_steady:
           description: start of the steady phase of a turn [s]
-          type: number
-          minimum: 0
+          $ref: "#/$defs/time"
         t_exit:
           description: start of the exit phase of a turn [s]
-          type: number
-          minimum: 0
+          $ref: "#/$defs/time"
         t_finish:
           description: manoeuvre finish [s]
-          type: number
-          minimum: 0
+          $ref: "#/$defs/time"
         tracked:
           description: user types, the reduced state whose change is prescribed
           $ref: "#/$defs/reduced_name"
@@ -214,17 +235,28 @@ properties:
           description: polynomial, strictly increasing breakpoints [s]
           type: array
           minItems: 2
-          items: {type: number}
+          maxItems: 1001
+          items: {$ref: "#/$defs/time"}
         coefficients:
           description: polynomial, one list of ascending-power coefficients per piece
           type: array
           minItems: 1
-          items: {type: array, minItems: 1, items: {type: number}}
+          maxItems: 1000
+          items:
+            type: array
+            minItems: 1
+            maxItems: 10
+            items: {$ref: "#/$defs/profile_value"}
         table:
           description: table, [time s, value] pairs
           type: array
           minItems: 2
-          items: {type: array, minItems: 2, maxItems: 2, items: {type: number}}
+          maxItems: 10000
+          items:
+            type: array
+            minItems: 2
+            maxItems: 2
+            prefixItems: [{$ref: "#/$defs/time"}, {$ref: "#/$defs/profile_value"}]
         interpolation:
           description: table interpolation
           enum: [clamped, pchip]
@@ -240,12 +272,20 @@ properties:
               description: state weights by reduced-state name [1/(SI unit)^2]
               type: object
               propertyNames: {$ref: "#/$defs/reduced_name"}
-              additionalProperties: {type: number, minimum: 0}
+              additionalProperties:
+                description: a state weight [1/(SI unit)^2]
+                type: number
+                minimum: 0
+                maximum: 1.0e+9
             r:
               description: control weights by control name [rad^-2]
               type: object
               propertyNames: {$ref: "#/$defs/control_name"}
-              additionalProperties: {type: number, exclusiveMinimum: 0}
+              additionalProperties:
+                description: a control weight [rad^-2]
+                type: number
+                exclusiveMinimum: 0
+                maximum: 1.0e+9
         terminal:
           description: >-
             reduced states constrained to their target at t_final (default: those with a
@@ -269,7 +309,7 @@ properties:
       tolerance:
         description: convergence tolerance on the scaled maximum norm of the Newton correction [-]
         type: number
-        exclusiveMinimum: 0
+        minimum: 1.0e-14
         maximum: 0.01
       max_iterations:
         description: Newton iteration limit [-]
@@ -283,22 +323,26 @@ properties:
         description: >-
           segment Jacobian blocks of M3 and M4, gauss_newton (variational equations without the
           costate-weighted second derivatives of the model; linear convergence), exact (with
-          them, by differences of exact first derivatives; quadratic convergence, several times
-          dearer per iteration) or fd (forward differences, the paper's way); one for both
-          models or a mapping per model, e.g. {M3: exact, M4: gauss_newton}
+          them, by differences of exact first derivatives at every RK4 stage; quadratic
+          convergence, several times dearer per iteration), segment_hessian (with the second
+          derivatives of each segment's first stage, weighted by each stage's costates; as
+          few iterations as exact at about a Gauss-Newton iteration's cost) or fd (forward
+          differences, the paper's way); one for both models or a mapping per model, e.g.
+          {M3: segment_hessian, M4: gauss_newton}
         oneOf:
-          - enum: [gauss_newton, exact, fd]
+          - enum: [gauss_newton, exact, segment_hessian, fd]
           - type: object
             additionalProperties: false
             properties:
-              M3: {enum: [gauss_newton, exact, fd]}
-              M4: {enum: [gauss_newton, exact, fd]}
+              M3: {enum: [gauss_newton, exact, segment_hessian, fd]}
+              M4: {enum: [gauss_newton, exact, segment_hessian, fd]}
       nonlinear_reuse:
         description: >-
           as reuse, for M3 and M4 (default: reuse); Gauss-Newton blocks converge as fast when kept
           a few iterations, and an iteration that keeps them costs about half [-]
         type: integer
         minimum: 0
+        maximum: 1000
       nonlinear_fallback:
         description: >-
           M3, M4 with gauss_newton blocks: the blocks to continue with (Newton proper) when
@@ -306,7 +350,7 @@ properties:
           below 0.01, or the residual down less than 2x in two iterations, once it is below
           1e-3 of the initial one), or where it would be declared diverged; none to never
           switch (default exact)
-        enum: [exact, fd, none]
+        enum: [exact, segment_hessian, fd, none]
       nonlinear_broyden:
         description: as broyden, for M3 and M4 (default broyden; needs nonlinear_reuse >= 1)
         type: boolean
@@ -314,6 +358,7 @@ properties:
         description: iterations that may keep the blocks of the last rebuild (0 = full Newton) [-]
         type: integer
         minimum: 0
+        maximum: 1000
       broyden:
         description: update kept blocks by Broyden rank-one updates (needs reuse >= 1)
         type: boolean
@@ -334,7 +379,7 @@ properties:
           minimum:
             description: smallest damping factor before the solve is declared diverged [-]
             type: number
-            exclusiveMinimum: 0
+            minimum: 1.0e-12
             maximum: 1
       control_limits_deg:
         description: optional full-control limits [min, max] by control name [deg] (clipped control law)
@@ -351,6 +396,7 @@ properties:
           solves to run; each entry names one or more manoeuvres and models, expanded as their
           product, on one grid
         type: array
+        maxItems: 200
         items:
           type: object
           additionalProperties: false
@@ -360,13 +406,16 @@ properties:
               description: a manoeuvre name from maneuvers, or a list of them
               type: [string, array]
               pattern: "^[A-Za-z0-9_]+$"
+              maxLength: 64
               minItems: 1
+              maxItems: 100
               items: {$ref: "#/$defs/name"}
             model:
               description: a model (M1, M2; M3, M4 later), or a list of them
               type: [string, array]
               pattern: "^M[1-4]$"
               minItems: 1
+              maxItems: 4
               items: {$ref: "#/$defs/model"}
             ns: {$ref: "#/$defs/ns"}
             ni: {$ref: "#/$defs/ni"}
@@ -388,6 +437,7 @@ properties:
             description: numbers of shooting segments [-]
             type: array
             minItems: 1
+            maxItems: 50
             items: {$ref: "#/$defs/ns"}
           ni: {$ref: "#/$defs/ni"}
       ns_solution_study:
@@ -404,6 +454,7 @@ properties:
             description: numbers of shooting segments [-]
             type: array
             minItems: 1
+            maxItems: 50
             items: {$ref: "#/$defs/ns"}
           ni: {$ref: "#/$defs/ni"}
           start:
@@ -426,6 +477,7 @@ properties:
             description: initial guesses (impulsive or warm:MODEL-NSx-NIy, a configured run)
             type: array
             minItems: 1
+            maxItems: 10
             uniqueItems: true
             items:
               type: string
@@ -451,6 +503,7 @@ properties:
             description: numbers of shooting segments to try [-]
             type: array
             minItems: 1
+            maxItems: 50
             uniqueItems: true
             items: {$ref: "#/$defs/ns"}
           ni: {$ref: "#/$defs/ni"}
@@ -458,6 +511,7 @@ properties:
             description: initial guesses (impulsive or warm:MODEL-NSx-NIy, a configured run)
             type: array
             minItems: 1
+            maxItems: 10
             uniqueItems: true
             items:
               type: string
@@ -480,4 +534,5 @@ properties:
             description: numbers of RK4 steps per segment [-]
             type: array
             minItems: 1
+            maxItems: 50
             items: {$ref: "#/$defs/ni"}

@@ -54,7 +54,7 @@ additionalProperties:
       description: number of shooting segments NS of every solve [-]
       type: integer
       minimum: 1
-      maximum: 100000
+      maximum: 20000
     ni:
       description: RK4 steps per shooting segment NI of every solve [-]
       type: integer
