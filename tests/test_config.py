@@ -335,7 +335,11 @@ def test_solves_without_a_linearize_section_refused():
     del cfg["linearize"]
     with pytest.raises(ConfigError, match=r"\n  solve: planned solves need a linearize section"):
         check(cfg)
-    del cfg["solve"]
+    cfg["solve"] = {k: v for k, v in cfg["solve"].items()       # no solves of the study, only
+                    if not k.endswith("_study")} | {"grids": []}     # the sweeps'
+    with pytest.raises(ConfigError, match=r"\n  solve: planned solves need a linearize section"):
+        check(cfg)
+    del cfg["solve"], cfg["sweeps"]
     check(cfg)                                       # no solves: no linear models needed
 
 

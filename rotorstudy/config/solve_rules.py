@@ -199,7 +199,7 @@ def solves_need_linearize(ctx):
     the linearisation stage writes with the ``linearize`` settings."""
     sc = ctx.cfg.get("solve")
     if sc is None or "linearize" in ctx.cfg or not (_run_entries(ctx.cfg) or any(
-            key in sc for key in START_STUDIES)):
+            key in sc for key in START_STUDIES) or ctx.cfg.get("sweeps")):
         return []
     return ["solve: planned solves need a linearize section (n_azimuth, floquet_steps, "
             "table_flight, flights): every solve reads the linear model of its start flight"]

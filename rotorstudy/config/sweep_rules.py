@@ -112,6 +112,11 @@ def sweep_points(ctx):
         if entry is None or value_problems or entry_problems(sw["maneuver"], entry, flights,
                                                              extra_keys=_SOLVER_KEYS):
             continue                 # reported above, by sweep_definitions or maneuver_entries
+        try:                         # the manoeuvre itself must build: else reported with it
+            maneuver_from_config(sw["maneuver"], {k: v for k, v in entry.items()
+                                                  if k not in _SOLVER_KEYS}, known_starts=flights)
+        except ConfigError:
+            continue
         for i, value in enumerate(sw["values"]):
             try:
                 point = sweep_point_entry(entry, sw["parameter"], value)
