@@ -1,9 +1,10 @@
 """Benchmark (run on demand): cost of one Newton iteration per model and block mode (Figs. 19, 20).
 
     python benchmarks/bench_iteration_cost.py [--ns 1500] [--ni 6] [--threads 2]
-        [--models M1 M2 M3 M4] [--modes fast fd]
+        [--models M1 M2 M3 M4] [--modes fast fd] [--root DIR]
 
-Needs the pipeline's results/linear/hover.nc (run `snakemake --cores 2`); the warm starts of M3
+Needs the pipeline's results/linear/hover.nc (run `snakemake --cores 2`; ``--root``: the checkout
+whose results/ to read, default this one); the warm starts of M3
 and M4 are the bob-up solutions results/solutions/bobup/M1-NS{ns}-NI{ni}.nc and M2-..., solved
 here if missing.
 For every model and mode it runs exactly one Newton iteration (after JIT warm-up) from the start
@@ -11,8 +12,11 @@ the study uses (M1, M2: impulsive; M3 from M1; M4 from M2) and prints the wall t
 iteration, relative to M1's in the same mode, and its call ratio (model right-hand-side and
 Jacobian evaluations over those of one forward simulation, NS NI 4). ``fast`` is the pipeline's
 mode (exact variational blocks for M1, M2; for M3, M4 the blocks of ``solve.nonlinear_jacobian``
-in config/config.yaml: exact for M3, Gauss-Newton for M4), ``fd`` forward differences of the
-segment integration (the paper's way).
+in config/config.yaml: segment_hessian for both), ``fd`` forward differences of the segment
+integration (the paper's way); ``exact``, ``gauss_newton`` and ``segment_hessian`` name M3's and
+M4's block modes directly (M1, M2 use their exact blocks in these modes), to compare them.
+Every iteration rebuilds its blocks (no reuse), and the other solver keywords are the study's
+(``solve.shooting_options``).
 """
 import argparse
 from pathlib import Path
@@ -26,21 +30,26 @@ ROOT = Path(__file__).resolve().parents[1]
 PAPER = {"M1": (1.0, 830), "M2": (4.5, 1796), "M3": (517, 23994), "M4": (390, 3152)}
 
 
-def one_iteration(cfg, model, mode, ns, ni, lin, threads):
-    if model in ("M1", "M2"):
-        prob = solve.build_problem(cfg, "bobup", model, lin)
-        jac, Z0 = ("exact" if mode == "fast" else "fd"), None
+MODES = ("fast", "fd", "exact", "gauss_newton", "segment_hessian")
+
+
+def one_iteration(cfg, model, mode, ns, ni, lin, threads, root):
+    prob = solve.build_problem(cfg, "bobup", model, lin)
+    opts = solve.shooting_options(cfg, model)
+    if mode == "fd":
+        jac = "fd"
+    elif model in ("M1", "M2"):
+        jac = "exact"
     else:
-        prob = solve.build_problem(cfg, "bobup", model, lin)
-        conf = cfg["solve"].get("nonlinear_jacobian", "gauss_newton")
-        conf = conf.get(model, "gauss_newton") if isinstance(conf, dict) else conf
-        jac = conf if mode == "fast" else "fd"
+        jac = opts["jacobian"] if mode == "fast" else mode
+    if model in ("M3", "M4"):
         low = "M1" if model == "M3" else "M2"
-        path = ROOT / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc"
+        path = root / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc"
         src = (io.read_dataset(path) if path.exists()
                else solve.run(cfg, "bobup", low, ns, ni, lin, threads=threads))
-        Z0 = None
-    ms = MultipleShooting(prob, ns, ni, jacobian=jac, max_iterations=1, threads=threads)
+    opts.update(jacobian=jac, max_iterations=1, threads=threads, reuse=0, broyden=False)
+    opts.pop("fallback", None)
+    ms = MultipleShooting(prob, ns, ni, **opts)
     if model in ("M3", "M4"):
         Z0 = solve.warm_start_nodes(prob, src, ms.t_nodes)
     res = ms.solve(Z0)
@@ -53,18 +62,20 @@ def main():
     ap.add_argument("--ni", type=int, default=6)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--models", nargs="+", default=["M1", "M2", "M3", "M4"])
-    ap.add_argument("--modes", nargs="+", default=["fast", "fd"], choices=("fast", "fd"))
+    ap.add_argument("--modes", nargs="+", default=["fast", "fd"], choices=MODES)
+    ap.add_argument("--root", type=Path, default=ROOT)
     args = ap.parse_args()
     cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     cfg["aircraft"] = str(ROOT / cfg["aircraft"])
-    lin = io.read_dataset(ROOT / "results" / "linear" / "hover.nc")
+    lin = io.read_dataset(args.root / "results" / "linear" / "hover.nc")
     print(f"bob-up NS{args.ns}-NI{args.ni}, {args.threads} threads; one iteration after warm-up")
     print("| mode | model | s/iteration | relative to M1 | call ratio | paper: relative, ratio |")
     print("|---|---|---|---|---|---|")
     for mode in args.modes:
         ref = None
         for model in args.models:
-            sec, ratio = one_iteration(cfg, model, mode, args.ns, args.ni, lin, args.threads)
+            sec, ratio = one_iteration(cfg, model, mode, args.ns, args.ni, lin, args.threads,
+                                       args.root)
             ref = sec if model == "M1" else ref
             rel = f"{sec / ref:.1f}" if ref else "-"
             p = PAPER[model]

@@ -84,8 +84,8 @@ def shooting_options(config, model):
                  for k in ("jacobian", "reuse", "broyden", "fallback")}
     if model in NONLINEAR_MODELS:
         # the nonlinear models' blocks: Gauss-Newton variational equations (default), exact ones
-        # (with the model's second derivatives) or forward differences; one for both models or
-        # one per model
+        # (with the model's second derivatives at every stage), segment_hessian (those of each
+        # segment's first stage) or forward differences; one for both models or one per model
         jac = nonlinear["jacobian"]
         if isinstance(jac, dict):
             nonlinear["jacobian"] = jac.get(model, "gauss_newton")
