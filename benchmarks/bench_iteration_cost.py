@@ -5,8 +5,7 @@
 
 Needs the pipeline's results/linear/hover.nc (run `snakemake --cores 2`; ``--root``: the checkout
 whose results/ to read, default this one); the warm starts of M3
-and M4 are the bob-up solutions results/solutions/bobup/M1-NS{ns}-NI{ni}.nc and M2-..., solved
-here if missing.
+and M4 are the bob-up solutions results/solutions/bobup/M1-NS{ns}-NI{ni}.nc and M2-... .
 For every model and mode it runs exactly one Newton iteration (after JIT warm-up) from the start
 the study uses (M1, M2: impulsive; M3 from M1; M4 from M2) and prints the wall time of that
 iteration, relative to M1's in the same mode, and its call ratio (model right-hand-side and
@@ -42,16 +41,17 @@ def one_iteration(cfg, model, mode, ns, ni, lin, threads, root):
         jac = "exact"
     else:
         jac = opts["jacobian"] if mode == "fast" else mode
-    if model in ("M3", "M4"):
-        low = "M1" if model == "M3" else "M2"
-        path = root / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc"
-        src = (io.read_dataset(path) if path.exists()
-               else solve.run(cfg, "bobup", low, ns, ni, lin, threads=threads))
     opts.update(jacobian=jac, max_iterations=1, threads=threads, reuse=0, broyden=False)
     opts.pop("fallback", None)
     ms = MultipleShooting(prob, ns, ni, **opts)
+    Z0 = None                                                # M1, M2: the impulsive start
     if model in ("M3", "M4"):
-        Z0 = solve.warm_start_nodes(prob, src, ms.t_nodes)
+        low = "M1" if model == "M3" else "M2"
+        path = root / "results" / "solutions" / "bobup" / f"{low}-NS{ns}-NI{ni}.nc"
+        if not path.exists():
+            raise SystemExit(f"{path} is missing: the warm start of {model} (run the pipeline "
+                             f"with a {low} bob-up at NS{ns}-NI{ni})")
+        Z0 = solve.warm_start_nodes(prob, io.read_dataset(path), ms.t_nodes)
     res = ms.solve(Z0)
     return float(res.seconds[1]), float(res.call_ratio)
 

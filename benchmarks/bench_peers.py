@@ -537,7 +537,7 @@ def write_figure(rows, path):
         ax.set_title(f"{model}", fontsize=10)
         ax.grid(axis="x", which="both", alpha=0.3)
     fig.suptitle(f"Bob-up NS{NS}-NI{NI}, reduced: linear — rotorstudy vs peers; machine: "
-                 f"{os.cpu_count()} cores (shared, load average {os.getloadavg()[0]:.1f}), "
+                 f"{os.cpu_count()} cores (load average at the end {os.getloadavg()[0]:.1f}), "
                  f"{datetime.date.today():%Y-%m-%d}", fontsize=11)
     fig.tight_layout()
     atomic_write(path, lambda tmp: fig.savefig(tmp, format="png", dpi=130))

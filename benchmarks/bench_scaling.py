@@ -2,6 +2,7 @@
 the grid, NS (60 to 3000 at NI 6) and NI (2 to 12 at NS 300), for M1, M2 and M4 (issue 15).
 
     PYTHONPATH=. python benchmarks/bench_scaling.py [--models M1 M2 M4] [--repeats 3]
+    PYTHONPATH=. python benchmarks/bench_scaling.py --replot "LABEL"     # redraw from the csv
 
 Needs the pipeline's ``results/linear/hover.nc`` and, for M4's warm start,
 ``results/solutions/bobup/M2-NS1500-NI6.nc`` (run ``snakemake --cores 2`` first). The problem is
@@ -129,13 +130,17 @@ def figure(df, path, stamp):
             x = d[var].to_numpy(dtype=float)
             ax.loglog(x, ref.full_iteration * x / ref[var], "--", color=line.get_color(),
                       lw=0.8, alpha=0.6)
+        ax.set_xticks(NS_SWEEP if var == "ns" else NI_SWEEP)
+        ax.set_xticklabels([str(v) for v in (NS_SWEEP if var == "ns" else NI_SWEEP)])
+        ax.minorticks_off()
         ax.set_xlabel(label)
         ax.set_ylabel("seconds")
         ax.grid(alpha=0.3, which="both")
     axes[0].set_title("one full Newton iteration against NS (dashed: proportional)")
     axes[1].set_title("against NI (x: RK4 unstable, integration not finite)")
     axes[1].legend(fontsize=7, ncol=2)
-    fig.suptitle(f"bob-up from hover, study blocks per model; {stamp}", fontsize=9)
+    fig.suptitle(f"bob-up from hover, study blocks per model (M4: segment_hessian); {stamp}",
+                 fontsize=9)
     fig.savefig(path.with_suffix(".tmp.png"), dpi=120)
     os.replace(path.with_suffix(".tmp.png"), path)
 
@@ -144,7 +149,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", nargs="+", default=["M1", "M2", "M4"])
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--replot", metavar="STAMP",
+                    help="only redraw scaling.png from scaling.csv (STAMP: the run's label)")
     args = ap.parse_args()
+    if args.replot:
+        figure(pd.read_csv(OUT / "scaling.csv"), OUT / "scaling.png", args.replot)
+        return
     cfg = study_config()
     lin = io.read_dataset(ROOT / "results" / "linear" / "hover.nc")
     warm_path = ROOT / "results" / "solutions" / "bobup" / "M2-NS1500-NI6.nc"

@@ -59,7 +59,8 @@ def _sweep_markdown(ds, df):
     lines = [f"# Sweep {a['sweep']}: {a['maneuver']} over {a['parameter']} "
              f"[{a['value_unit']}], NS{a['ns']}-NI{a['ni']}", "",
              f"Differences to {a['reference']} at the same point; tolerance: {tol}. Seconds: "
-             "the solve's Newton iterations after JIT warm-up (a shared machine: noisy).", "",
+             "the solve's Newton iterations after JIT warm-up (wall time of this run: noisy "
+             "when other work shares the machine).", "",
              f"| value | model | result | start | iterations | J | ΔJ/J_ref | seconds | "
              f"control RMS max [deg] | control peak max [deg] | {output} RMS diff [{unit}] | "
              f"{output} tracking error RMS [{unit}] | attitude RMS max [deg] | verdict |",
@@ -268,7 +269,7 @@ def map_figure(datasets, heading="Model-selection map"):
         _map_row(ds, axes[3 * i:3 * i + 3])
     fig.suptitle(f"{heading}: each model against the reference at the same point, over the "
                  "manoeuvre's aggressiveness\n(RMS over the horizon; solve time: Newton "
-                 "iterations after JIT warm-up, 2 cores of a shared machine)", fontsize=11)
+                 "iterations after JIT warm-up, wall time of this run)", fontsize=11)
     _legend(fig, axes)
     return fig
 
