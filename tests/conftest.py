@@ -1,10 +1,29 @@
 """Shared fixtures: the baseline aircraft and its trims (computed once per session)."""
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def snakemake_plan(cfg, tmp_path):
+    """``{output path: rule}`` of every job ``snakemake --summary`` plans for the configuration
+    ``cfg`` (a mapping; its reference and aircraft paths made absolute here) in ``tmp_path``."""
+    cfg = dict(cfg, aircraft=str(ROOT / cfg["aircraft"]))
+    if "validation" in cfg:
+        cfg["validation"] = dict(cfg["validation"], **{
+            key: str(ROOT / cfg["validation"][key]) for key in ("reference", "flight_test")})
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    out = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+         str(tmp_path), "--cores", "1", "--configfile", str(tmp_path / "c.yaml"), "--summary"],
+        capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return {r[0]: r[2] for r in (line.split("\t") for line in out.stdout.splitlines()[1:])}
 AIRCRAFT = ROOT / "config" / "aircraft" / "bo105.yaml"
 KNOT = 0.514444
 

@@ -1,8 +1,6 @@
 """The figure catalogue's plan: which figure files a configuration draws, from which solves, and
 the Snakemake rules built from it (user-named manoeuvres, captions, a dry run)."""
 import copy
-import subprocess
-import sys
 from types import SimpleNamespace
 
 import jinja2
@@ -12,7 +10,7 @@ import yaml
 from rotorstudy.config import load_config, solution_paths, validate_config
 from rotorstudy.report import catalogue
 
-from conftest import ROOT
+from conftest import ROOT, snakemake_plan
 
 PAPER_FIGURES = [spec.name for spec in catalogue.CATALOGUE]
 
@@ -102,19 +100,9 @@ def test_every_planned_figure_has_its_report_caption():
 @pytest.mark.parametrize("names", [{}, {"bobup": "hop", "slalom": "weave", "turn": "circle"}])
 def test_snakemake_plans_the_catalogue_figures(tmp_path, names):
     """`snakemake -n` plans one figure job per planned figure, for user-named manoeuvres too."""
-    cfg = renamed(ci_config(), names)
-    for key in ("reference", "flight_test"):
-        cfg["validation"][key] = str(ROOT / cfg["validation"][key])
-    cfg["aircraft"] = str(ROOT / cfg["aircraft"])
-    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-         str(tmp_path), "--cores", "1", "--configfile", str(tmp_path / "c.yaml"), "--summary"],
-        capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
-    rows = [line.split("\t") for line in out.stdout.splitlines()[1:]]
-    figures = sorted(r[0] for r in rows if r[2] == "figure")
+    plan = snakemake_plan(renamed(ci_config(), names), tmp_path)
+    figures = sorted(path for path, rule in plan.items() if rule == "figure")
     assert figures == sorted(f"results/figures/{n}.png" for n in PAPER_FIGURES)
-    assert "results/tables/iteration_cost.md" in {r[0] for r in rows}
+    assert "results/tables/iteration_cost.md" in plan
     if names:
-        assert "results/solutions/hop/M3-NS200-NI4.nc" in {r[0] for r in rows}
+        assert "results/solutions/hop/M3-NS200-NI4.nc" in plan

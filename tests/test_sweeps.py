@@ -2,8 +2,6 @@
 plans, their files, inputs and warm-start order, the points' manoeuvres, and the messages."""
 import copy
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -16,6 +14,8 @@ from rotorstudy.config import (
 )
 from rotorstudy.errors import ConfigError
 from rotorstudy.maneuvers import maneuver_from_config
+
+from conftest import snakemake_plan
 
 ROOT = Path(__file__).resolve().parents[1]
 CI = yaml.safe_load((ROOT / "config" / "ci.yaml").read_text())
@@ -211,17 +211,8 @@ def test_snakemake_plans_one_job_per_point_and_model(tmp_path):
     cfg = with_sweeps(hop=sweep(values=[5, 12.5]),
                       zig=sweep(maneuver="slalom", values=[5, 10], models=["M1", "M4"],
                                 starts={"M4": "neighbour:M1"}))
-    for key in ("reference", "flight_test"):
-        cfg["validation"][key] = str(ROOT / cfg["validation"][key])
-    cfg["aircraft"] = str(ROOT / cfg["aircraft"])
-    check(cfg)
-    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-    out = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-         str(tmp_path), "--cores", "1", "--configfile", str(tmp_path / "c.yaml"), "--summary"],
-        capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
-    rule_of = {r[0]: r[2] for r in (line.split("\t") for line in out.stdout.splitlines()[1:])}
+    check(copy.deepcopy(cfg))
+    rule_of = snakemake_plan(cfg, tmp_path)
     planned = [j["path"] for j in sweep_jobs(cfg)]
     assert len(planned) == 8 + 4 and "results/sweeps/hop/M3-12.5.nc" in planned
     assert {p: rule_of.get(p) for p in planned} == {p: "solve_sweep_point" for p in planned}
