@@ -77,6 +77,12 @@ def main_rotor(x, u, t, P, gb, out):
     same code runs on complex numbers for complex-step derivatives: ``x``, ``u``, ``gb`` and
     ``out`` must share one dtype (float64 or complex128); ``P`` and ``t`` are real.
 
+    One long function on purpose (about 190 lines, over the project's 60): it is the hot loop
+    over blades and radial stations (70 % of an M4 evaluation), whose per-station velocities,
+    angles and loads feed every force, moment and flap equation at once; split into functions,
+    those twenty-odd scalars would be passed or recomputed per station, in real and complex
+    arithmetic alike.
+
     Parameters
     ----------
     x : ndarray (21,)  M4 state (DESIGN §2 order), SI.
