@@ -51,7 +51,10 @@ def one_iteration(cfg, model, mode, ns, ni, lin, threads, root):
         if not path.exists():
             raise SystemExit(f"{path} is missing: the warm start of {model} (run the pipeline "
                              f"with a {low} bob-up at NS{ns}-NI{ni})")
-        Z0 = solve.warm_start_nodes(prob, io.read_dataset(path), ms.t_nodes)
+        src = io.read_dataset(path)
+        if int(src.attrs.get("converged", 0)) != 1:
+            raise SystemExit(f"{path} did not converge ({src.attrs.get('reason')}): not a start")
+        Z0 = solve.warm_start_nodes(prob, src, ms.t_nodes)
     res = ms.solve(Z0)
     return float(res.seconds[1]), float(res.call_ratio)
 

@@ -161,6 +161,9 @@ def main():
     warm = io.read_dataset(warm_path) if warm_path.exists() else None
     if warm is None and any(m in ("M3", "M4") for m in args.models):
         raise SystemExit(f"{warm_path} is missing: run snakemake --cores 2 first")
+    if warm is not None and int(warm.attrs.get("converged", 0)) != 1:
+        raise SystemExit(f"{warm_path} did not converge ({warm.attrs.get('reason')}): "
+                         "not a warm start for M4")
     df = sweep(cfg, args.models, lin, warm, args.repeats)
     OUT.mkdir(parents=True, exist_ok=True)
     stamp = (f"{platform.node()}, {os.cpu_count()} cores, {numba.get_num_threads()} numba "

@@ -76,7 +76,7 @@ solve:
     initial: 1.0
     minimum: 1.0e-4
   nonlinear_jacobian: {M3: segment_hessian, M4: segment_hessian}
-  nonlinear_fallback: exact
+  nonlinear_fallback: exact  # used by gauss_newton blocks only (none here)
   nonlinear_reuse: 4
   nonlinear_broyden: true
   grids:

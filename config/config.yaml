@@ -76,7 +76,7 @@ solve:
   # (turn) iterations against 5 and 9. The blocks are 0.1 % (M3) and 2 % (M4, whose second
   # derivatives turn with the blades) from exact on 40 ms segments
   nonlinear_jacobian: {M3: segment_hessian, M4: segment_hessian}
-  nonlinear_fallback: exact
+  nonlinear_fallback: exact  # used by gauss_newton blocks only (none here)
   nonlinear_reuse: 4      # M3, M4: keep the blocks up to 4 iterations ...
   nonlinear_broyden: true # ... with Broyden updates (as fast per iteration count, half the cost)
   # M1, M2: keep the blocks and LU factors up to 10 iterations (simplified Newton). A linear
@@ -124,7 +124,7 @@ solve:
 
 # The model-selection map (issue 17; config/README.md, "Sweeps"): each manoeuvre over its
 # amplitude with all four models, every model compared with M4 at the same point. A coarser grid
-# than the paper's keeps the 52 solves near 10 minutes on 2 cores: NS200-NI4 gives RK4 steps of
+# than the paper's keeps the 64 solves near 6-8 minutes on 2 cores: NS200-NI4 gives RK4 steps of
 # 0.0125 s (10 s horizons) and 0.0175 s (the 14 s turn), inside the stability limit of M2's and
 # M4's flap roots near 92 rad/s (h |s| < 2.8), while an M3 iteration costs about a fifth of one at
 # NS300-NI6. Starts: the linear models impulsive; M4 from M2 at the same point (the slalom: from

@@ -19,12 +19,14 @@ import logging
 
 import numpy as np
 
-from rotorstudy.config import parameter_unit
+from rotorstudy import inputs, io
+from rotorstudy.config import maneuver_flight, parameter_unit
+from rotorstudy.errors import InputFileError
 from rotorstudy.solve import build_problem, run
 
 log = logging.getLogger(__name__)
 
-__all__ = ["run_point", "stretched_warm_start"]
+__all__ = ["read_point_inputs", "run_point", "stretched_warm_start"]
 
 #: the kinematic states whose trim part advances with time (x_E at 60 kt): stretched apart
 _KINEMATIC = ("x_E", "y_N", "h")
@@ -75,6 +77,48 @@ def stretched_warm_start(warm, problem, t_final):
             x[:, names.index(name)] += trim_new[:, k] - trim_old[:, k]
     out["x"].values = x
     return out.assign_coords(time=out["time"] * factor)
+
+
+def read_point_inputs(paths, slices, config, model):
+    """Read and check the files one sweep solve reads, before it starts.
+
+    The trim and linear model of the manoeuvre's start flight as every solve checks them
+    (:func:`rotorstudy.inputs.read_trim`, :func:`~rotorstudy.inputs.read_linear`: flight,
+    config hash, coordinates, finite values); the warm start's source must be the planned
+    sweep solve (sweep, model and value in its attributes, the config hash of that point's
+    slice). Its values are not required finite: a source that did not converge is not used
+    (:func:`run_point` starts impulsively and says so).
+
+    Parameters
+    ----------
+    paths : mapping
+        ``{"trim", "linear"[, "warm"]}`` (:func:`rotorstudy.config.sweep_point_inputs`).
+    slices : mapping
+        :func:`rotorstudy.config.sweep_point_input_slices`.
+    config : Mapping
+        The point's configuration (:func:`rotorstudy.config.sweep_point_slice`).
+    model : str
+
+    Returns
+    -------
+    (linear, trim, warm) : xarray.Dataset, xarray.Dataset, xarray.Dataset or None
+    """
+    flight = maneuver_flight(config, config["sweep_point"]["maneuver"])
+    trim_ds = inputs.read_trim(paths["trim"], flight, slices["trim"])
+    linear_ds = inputs.read_linear(paths["linear"], flight, model, slices["linear"])
+    if "warm" not in paths:
+        return linear_ds, trim_ds, None
+    warm = io.read_dataset(paths["warm"], expect_vars=("x", "costate", "u"),
+                           config=slices["warm"])
+    want = slices["source"]
+    got = {"sweep": warm.attrs.get("sweep"), "model": warm.attrs.get("model"),
+           "value": warm.attrs.get("sweep_value")}
+    if got != want:
+        raise InputFileError(f"{paths['warm']}: a warm start for {model} of sweep "
+                         f"{config['sweep_point']['sweep']!r}, expected the solve {want}, the "
+                         f"file records {got}; rerun the sweep (snakemake --forcerun "
+                         "solve_sweep_point)")
+    return linear_ds, trim_ds, warm
 
 
 def _start(config, maneuver, model, linear_ds, warm, source):

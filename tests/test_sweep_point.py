@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 import yaml
 
-from rotorstudy import solve, sweep
-from rotorstudy.config import sweep_point_slice, validate_config
+from rotorstudy import io, solve, sweep
+from rotorstudy.config import sweep_point_input_slices, sweep_point_slice, validate_config
+from rotorstudy.errors import InputFileError
 from rotorstudy.testing import synthetic_linear_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -90,3 +91,29 @@ def test_a_source_that_did_not_converge_is_not_used(cfg, hover_lin):
     assert ds.attrs["start"] == "impulsive" and ds.attrs["start_planned"] == "warm:M1-10.nc"
     assert "did not converge (diverged)" in ds.attrs["start_note"]
     assert ds.attrs["converged"] == 1
+
+
+def test_a_warm_start_file_must_be_the_planned_sweep_solve(cfg, hover_lin, tmp_path,
+                                                           monkeypatch):
+    """The sweep rule's inputs: the warm start's file is the solve the planner names (sweep,
+    model, value) and was written with that point's slice; anything else is refused, naming the
+    file, before the solve. (Trim and linear files: rotorstudy.inputs, tested with the solves.)"""
+    monkeypatch.setattr(sweep.inputs, "read_trim", lambda *args: None)
+    monkeypatch.setattr(sweep.inputs, "read_linear", lambda *args: hover_lin)
+    point = sweep_point_slice(cfg, "hop", "10")
+    m1 = sweep.run_point(point, "M1", hover_lin)
+    path = tmp_path / "M1-10.nc"
+    io.write_dataset(m1, path, config=point, maneuver="bobup", model="M1")
+    paths = {"trim": "t.nc", "linear": "l.nc", "warm": str(path)}
+    # hop's M2 starts from the neighbour, the first value from M1 at the same point
+    slices = sweep_point_input_slices(cfg, "hop", "M2", "10")
+    assert slices["source"] == {"sweep": "hop", "model": "M1", "value": 10.0}
+    _, _, warm = sweep.read_point_inputs(paths, slices, point, "M2")
+    assert warm.attrs["model"] == "M1" and warm.attrs["sweep_value"] == 10.0
+    wrong = dict(slices, source=dict(slices["source"], value=15.0))
+    with pytest.raises(InputFileError, match=r"M1-10\.nc: a warm start for M2 .* expected the "
+                                             r"solve .*'value': 15\.0"):
+        sweep.read_point_inputs(paths, wrong, point, "M2")
+    stale = dict(slices, warm=sweep_point_slice(cfg, "hop", "15"))  # another point's settings
+    with pytest.raises(InputFileError, match=r"M1-10\.nc"):
+        sweep.read_point_inputs(paths, stale, point, "M2")

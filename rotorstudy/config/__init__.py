@@ -43,7 +43,7 @@ from rotorstudy.config.sweeps import (
     PARAMETERS, SWEEP_FIGURES, SWEEP_PATH, SWEEP_POINT_BENCHMARK, SWEEP_POINT_LOG,
     SWEEP_POINT_PATH, SWEEP_SUMMARY_TABLE, SWEEP_TABLE, VALUE_TAG_PATTERN, SweepStart,
     parameter_unit, sweep_base_value, sweep_jobs, sweep_name_pattern, sweep_point_entry,
-    sweep_point_inputs,
+    sweep_point_input_slices, sweep_point_inputs,
     sweep_point_job, sweep_point_paths, sweep_point_slice, sweep_targets, value_tag,
 )
 from rotorstudy.config.validate import validate_aircraft, validate_config
@@ -62,6 +62,6 @@ __all__ = [
     "PARAMETERS", "SWEEP_FIGURES", "SWEEP_PATH", "SWEEP_POINT_BENCHMARK", "SWEEP_POINT_LOG",
     "SWEEP_POINT_PATH", "SWEEP_SUMMARY_TABLE", "SWEEP_TABLE", "VALUE_TAG_PATTERN", "SweepStart",
     "parameter_unit", "sweep_base_value", "sweep_jobs", "sweep_name_pattern", "sweep_point_entry",
-    "sweep_point_inputs", "sweep_point_job", "sweep_point_paths", "sweep_point_slice",
+    "sweep_point_input_slices", "sweep_point_inputs", "sweep_point_job", "sweep_point_paths", "sweep_point_slice",
     "sweep_targets", "value_tag",
 ]

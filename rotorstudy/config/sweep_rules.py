@@ -70,7 +70,7 @@ def sweep_definitions(ctx):
 
 
 def _value_problems(where, sw):
-    """Value tags that are file names, distinct; values monotone (rising aggressiveness)."""
+    """Value tags that are file names, distinct; values in the order of rising aggressiveness."""
     problems, seen = [], {}
     values = [float(v) for v in sw["values"]]
     for i, value in enumerate(values):
@@ -86,13 +86,18 @@ def _value_problems(where, sw):
                                     f"({sw['values'][seen[tag]]!r})",
                                     f"both would be the file {tag!r}"))
         seen.setdefault(tag, i)
-    steps = [b - a for a, b in zip(values, values[1:])]
-    if steps and not (all(s > 0 for s in steps) or all(s < 0 for s in steps)):
+    # rising aggressiveness: larger amplitudes (in magnitude: a turn may be to the left),
+    # shorter durations; the summary reads 'within tolerance up to' along this order
+    duration = sw["parameter"] == "duration"
+    size = values if duration else [abs(v) for v in values]
+    steps = [b - a for a, b in zip(size, size[1:])]
+    if steps and not all((s < 0) if duration else (s > 0) for s in steps):
         problems.append(problem(f"{where}.values", sw["values"],
-                                "values in one direction, increasing or decreasing",
+                                "durations decreasing" if duration else
+                                "amplitudes increasing in magnitude",
                                 "listed in the order of rising aggressiveness: the summary "
                                 "reads 'within tolerance up to' along it"))
-    if sw["parameter"] == "duration":
+    if duration:
         problems += [problem(f"{where}.values[{i}]", sw["values"][i], "a duration > 0",
                              "the horizon t_final [s]")
                      for i, value in enumerate(values) if value <= 0]

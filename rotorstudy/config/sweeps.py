@@ -31,9 +31,10 @@ from __future__ import annotations
 import copy
 import re
 from dataclasses import dataclass
+from pathlib import Path
 
 from rotorstudy.config.plan import LINEAR_PATH, TRIM_PATH, maneuver_flight
-from rotorstudy.config.slices import solve_slice
+from rotorstudy.config.slices import linear_slice, solve_slice, trim_slice
 from rotorstudy.errors import ConfigError
 from rotorstudy.maneuvers import BUILTIN_TYPES, PAPER_DEFAULTS, TIME_KEYS
 
@@ -69,7 +70,6 @@ PARAMETERS = {
     "duration": "the horizon t_final [s]; every phase time scales with it (built-in types)",
 }
 _AMPLITUDE_UNITS = {"bobup": "m", "slalom": "m", "turn": "deg"}
-_VALUE_TAG = re.compile(VALUE_TAG_PATTERN)
 _MODEL = re.compile(r"M[1-4]")
 
 
@@ -332,6 +332,23 @@ def sweep_point_inputs(cfg, sweep, model, tag):
     if source is not None:
         inputs["warm"] = source
     return inputs
+
+
+def sweep_point_input_slices(cfg, sweep, model, tag):
+    """What the input files of one sweep solve were written with, so that the solve can check
+    them (:func:`rotorstudy.sweep.read_point_inputs`): ``{"trim": trim_slice, "linear":
+    linear_slice}`` of the manoeuvre's start flight and, for a warm start, ``"warm"``: the
+    source solve's :func:`sweep_point_slice` and ``"source"``: its ``{"sweep", "model",
+    "value"}``."""
+    flight = maneuver_flight(cfg, cfg["sweeps"][sweep]["maneuver"])
+    out = {"trim": trim_slice(cfg, flight), "linear": linear_slice(cfg, flight)}
+    job = sweep_point_job(cfg, sweep, model, tag)
+    if job["source"] is not None:
+        src_model, src_tag = Path(job["source"]).stem.split("-", 1)
+        out["warm"] = sweep_point_slice(cfg, sweep, src_tag)
+        out["source"] = {"sweep": sweep, "model": src_model,
+                         "value": float(_value(cfg, sweep, src_tag))}
+    return out
 
 
 def sweep_point_paths(cfg, sweep):

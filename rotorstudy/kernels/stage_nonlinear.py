@@ -95,8 +95,8 @@ def _views(ws, N):
 
 @njit
 def stage(z, t, tg, P, ws, out, mode):
-    """Augmented right-hand side (out, N) and dU (ws[WS_DU:WS_DU + 4]) at (z, t); with mode 1
-    or 2 also the Jacobian of its model part (module docstring) for :func:`product`."""
+    """Augmented right-hand side (out, N) and dU (ws[WS_DU:WS_DU + 4]) at (z, t); with mode 1,
+    2 or 3 also the Jacobian of its model part (module docstring) for :func:`product`."""
     n, model, Q, R, Ut, Xt, Xdt, Pac = _unpack(P)
     N = 2 * n + 2
     n_az = int(P[P_NAZ])
@@ -130,7 +130,9 @@ def _model_jacobian(X, U, t, z, n, model, R, Pac, n_az, rotor, du, f, fx, fu, Jg
     sensitivity dU_z (4 x N) from dH/du = 0:  A dU_z = -[Phi_ux, 0, f_u^T, R dU] with
     A = H_uu = Phi_uu + lco R. Then Jg = Jd + Ju dU_z. Gauss-Newton (mode 1): Phi = 0, so
     A = lco R and dU_z = -(lco R)^-1 [0, 0, f_u^T, R dU] (f_u held fixed); exact (mode 2):
-    Phi = the second derivatives of lambda^T f (:func:`_second_derivatives`).
+    Phi = the second derivatives of lambda^T f (:func:`_second_derivatives`); segment_hessian
+    (mode 3): Phi from the second derivatives T of the segment's first stage, weighted by this
+    stage's costates.
     """
     N = 2 * n + 2
     lco = z[2 * n + 1]

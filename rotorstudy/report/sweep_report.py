@@ -3,7 +3,7 @@
 - :func:`write_sweep_table`: one sweep, a row per (value, model), ``results/tables/
   sweep_{sweep}.{csv,md}``;
 - :func:`write_summary_table`: every sweep, up to which value each model stays within its
-  tolerance, ``results/tables/sweep_summary.{csv,md}``;
+  tolerance, ``results/tables/sweeps_summary.{csv,md}``;
 - :func:`map_figure`: per sweep (a row of panels), the largest control RMS difference to the
   reference, the tracked output's RMS difference and the seconds per solve, against the swept
   parameter, per model; failures marked;

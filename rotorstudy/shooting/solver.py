@@ -162,7 +162,8 @@ class MultipleShooting:
     def blocks(self, Z, ends=None, method=None):
         """Segment Jacobians G_j (NS, N, N), end states, and the calls spent (nfev, njev).
 
-        ``method`` (default: the solver's ``jacobian``): ``exact``, ``gauss_newton`` or ``fd``;
+        ``method`` (default: the solver's ``jacobian``): ``exact``, ``gauss_newton``,
+        ``segment_hessian`` or ``fd``;
         ``ends`` (the end states at Z) are needed by ``fd`` and computed if not given.
         """
         Z = np.ascontiguousarray(Z, dtype=float)

@@ -4,8 +4,9 @@
 # over every sweep the map, the summary figure and the summary table.
 from rotorstudy.config import (
     SWEEP_FIGURES, SWEEP_PATH, SWEEP_POINT_BENCHMARK, SWEEP_POINT_LOG, SWEEP_POINT_PATH,
-    SWEEP_SUMMARY_TABLE, SWEEP_TABLE, VALUE_TAG_PATTERN, sweep_name_pattern, sweep_point_inputs,
-    sweep_point_job, sweep_point_paths, sweep_point_slice,
+    SWEEP_SUMMARY_TABLE, SWEEP_TABLE, VALUE_TAG_PATTERN, sweep_name_pattern,
+    sweep_point_input_slices, sweep_point_inputs, sweep_point_job, sweep_point_paths,
+    sweep_point_slice,
 )
 from rotorstudy.states import LINEAR_MODELS
 
@@ -29,6 +30,8 @@ rule solve_sweep_point:
         config=lambda wildcards: sweep_point_slice(config, wildcards.sweep, wildcards.value),
         start=lambda wildcards: sweep_point_job(config, wildcards.sweep, wildcards.model,
                                                 wildcards.value)["start"],
+        inputs=lambda wildcards: sweep_point_input_slices(config, wildcards.sweep,
+                                                          wildcards.model, wildcards.value),
     wildcard_constraints:
         sweep=sweep_name_pattern(config),
         model=r"M[1-4]",
@@ -79,7 +82,7 @@ rule sweep_map:
         csv=SWEEP_SUMMARY_TABLE.replace("{ext}", "csv"),
         md=SWEEP_SUMMARY_TABLE.replace("{ext}", "md"),
     log:
-        "logs/sweeps/map.log",
+        "logs/sweep_map.log",      # outside logs/sweeps/: a sweep may be named map
     threads: 1
     resources:
         mem_mb=1000,
