@@ -106,7 +106,8 @@ def _value_problems(where, sw):
 
 def sweep_points(ctx):
     """Every point of every sweep is a manoeuvre that builds (the type allows the parameter,
-    the times stay in order), and its value is a distinct file name, the values monotone."""
+    the times stay in order), and its value is a distinct file name, the values in the order of
+    rising aggressiveness."""
     problems, maneuvers = [], ctx.cfg.get("maneuvers", {})
     flights = list(ctx.cfg.get("flights", {}))
     for name, sw in _valid_sweeps(ctx):
