@@ -24,6 +24,7 @@ import yaml
 
 from rotorstudy import io, solve
 from rotorstudy.shooting import MultipleShooting
+from rotorstudy.solution import is_converged
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = {"M1": (1.0, 830), "M2": (4.5, 1796), "M3": (517, 23994), "M4": (390, 3152)}
@@ -52,7 +53,7 @@ def one_iteration(cfg, model, mode, ns, ni, lin, threads, root):
             raise SystemExit(f"{path} is missing: the warm start of {model} (run the pipeline "
                              f"with a {low} bob-up at NS{ns}-NI{ni})")
         src = io.read_dataset(path)
-        if int(src.attrs.get("converged", 0)) != 1:
+        if not is_converged(src):
             raise SystemExit(f"{path} did not converge ({src.attrs.get('reason')}): not a start")
         Z0 = solve.warm_start_nodes(prob, src, ms.t_nodes)
     res = ms.solve(Z0)

@@ -32,6 +32,7 @@ import pandas as pd
 from rotorstudy import io, solve
 from rotorstudy.config import load_config, solve_slice
 from rotorstudy.shooting import MultipleShooting
+from rotorstudy.solution import is_converged
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "out" / "scaling"
@@ -161,7 +162,7 @@ def main():
     warm = io.read_dataset(warm_path) if warm_path.exists() else None
     if warm is None and any(m in ("M3", "M4") for m in args.models):
         raise SystemExit(f"{warm_path} is missing: run snakemake --cores 2 first")
-    if warm is not None and int(warm.attrs.get("converged", 0)) != 1:
+    if warm is not None and not is_converged(warm):
         raise SystemExit(f"{warm_path} did not converge ({warm.attrs.get('reason')}): "
                          "not a warm start for M4")
     df = sweep(cfg, args.models, lin, warm, args.repeats)

@@ -16,6 +16,7 @@ from pathlib import Path
 from rotorstudy import io, solve
 from rotorstudy.config import load_config, solve_slice
 from rotorstudy.shooting import MultipleShooting
+from rotorstudy.solution import is_converged
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -30,7 +31,7 @@ def main():
     lin = io.read_dataset(ROOT / "results" / "linear" / "hover.nc")
     low = "M1" if args.model == "M3" else "M2"
     src = io.read_dataset(ROOT / "results" / "solutions" / "bobup" / f"{low}-NS1500-NI6.nc")
-    if int(src.attrs.get("converged", 0)) != 1:
+    if not is_converged(src):
         raise SystemExit(f"the {low} bob-up did not converge: not a warm start")
     prob = solve.build_problem(solve_slice(cfg, "bobup"), "bobup", args.model, lin)
     for threads in args.threads:

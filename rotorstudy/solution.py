@@ -24,7 +24,7 @@ import xarray as xr
 
 from rotorstudy.states import CONTROL_LONG_NAMES, CONTROL_NAMES, REDUCED_NAMES, STATE_UNITS
 
-__all__ = ["COST_NAME", "solution_dataset"]
+__all__ = ["COST_NAME", "attr", "is_converged", "solution_dataset"]
 
 COST_NAME = "x_CO"
 _REDUCED_UNITS = dict(STATE_UNITS, psi_dot="rad s-1")
@@ -168,3 +168,27 @@ def solution_dataset(prob, solver, res, maneuver_name, start_label):
     ds = xr.Dataset(data, coords=_coords(prob, solver, res))
     ds.attrs.update(_attrs(prob, solver, res, maneuver_name, start_label, hu))
     return ds
+
+
+# ------------------------------------------------------------ reading a solution file back
+def attr(ds, key, default=None):
+    """An attribute as a plain Python value (netCDF gives numpy scalars or 1-element arrays)."""
+    value = ds.attrs.get(key, default)
+    if isinstance(value, np.ndarray) and value.size == 1:
+        value = value.item()
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, bytes):
+        value = value.decode()
+    return value
+
+
+def is_converged(ds):
+    """True only if the file says ``converged == 1``; a missing or unreadable flag is False."""
+    value = attr(ds, "converged", 0)
+    if isinstance(value, str):
+        return value.strip().lower() in ("1", "true", "yes")
+    try:
+        return int(value) == 1
+    except (TypeError, ValueError):
+        return False

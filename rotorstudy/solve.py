@@ -222,11 +222,9 @@ def run(config, maneuver_name, model, ns, ni, linear_ds, start=None, warm=None, 
         raise ValueError(f"continuation: got {continuation!r}; allowed: increasing fractions "
                          "in (0, 1] ending in 1")
     if len(steps) > 1:
-        return _run_continuation(config, maneuver_name, model, ns, ni, linear_ds,
-                                 _checked_start(start, warm, maneuver_name), warm, threads,
-                                 trim_ds, steps)
+        return _run_continuation(config, maneuver_name, model, ns, ni, linear_ds, start, warm,
+                                 threads, trim_ds, steps)
     options = shooting_options(config, model)
-    start = _checked_start(start, warm, maneuver_name)
     prob = build_problem(config, maneuver_name, model, linear_ds)
     names = prob.state_names
     x_trim = prob.x_trim

@@ -22,6 +22,7 @@ import numpy as np
 from rotorstudy import inputs, io
 from rotorstudy.config import maneuver_flight, parameter_unit
 from rotorstudy.errors import InputFileError
+from rotorstudy.solution import is_converged
 from rotorstudy.solve import build_problem, run
 
 log = logging.getLogger(__name__)
@@ -30,13 +31,6 @@ __all__ = ["read_point_inputs", "run_point", "stretched_warm_start"]
 
 #: the kinematic states whose trim part advances with time (x_E at 60 kt): stretched apart
 _KINEMATIC = ("x_E", "y_N", "h")
-
-
-def _converged(ds):
-    try:
-        return int(ds.attrs.get("converged", 0)) == 1
-    except (TypeError, ValueError):
-        return False
 
 
 def stretched_warm_start(warm, problem, t_final):
@@ -126,7 +120,7 @@ def _start(config, maneuver, model, linear_ds, warm, source):
     if warm is None:
         return None, {}
     planned = f"warm:{source}.nc"
-    if not _converged(warm):
+    if not is_converged(warm):
         note = (f"the planned start {source} did not converge "
                 f"({warm.attrs.get('reason', 'reason not recorded')}): started impulsively")
         log.warning("%s", note)

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from rotorstudy.config.plan import LINEAR_PATH, TRIM_PATH, maneuver_flight
-from rotorstudy.config.slices import linear_slice, solve_slice, trim_slice
+from rotorstudy.config.slices import solve_input_slices, solve_slice
 from rotorstudy.errors import ConfigError
 from rotorstudy.maneuvers import BUILTIN_TYPES, PAPER_DEFAULTS, TIME_KEYS
 
@@ -340,8 +340,8 @@ def sweep_point_input_slices(cfg, sweep, model, tag):
     linear_slice}`` of the manoeuvre's start flight and, for a warm start, ``"warm"``: the
     source solve's :func:`sweep_point_slice` and ``"source"``: its ``{"sweep", "model",
     "value"}``."""
-    flight = maneuver_flight(cfg, cfg["sweeps"][sweep]["maneuver"])
-    out = {"trim": trim_slice(cfg, flight), "linear": linear_slice(cfg, flight)}
+    out = solve_input_slices(cfg, cfg["sweeps"][sweep]["maneuver"])
+    del out["warm"]                                 # a sweep's warm start is a sweep solve
     job = sweep_point_job(cfg, sweep, model, tag)
     if job["source"] is not None:
         src_model, src_tag = Path(job["source"]).stem.split("-", 1)

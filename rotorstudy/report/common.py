@@ -23,6 +23,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from ..io import read_dataset
+from ..solution import attr, is_converged  # also the reports' names for them
 from ..states import MODELS
 
 log = logging.getLogger(__name__)
@@ -114,35 +115,12 @@ def load_all(datasets):
     return [load(d) for d in datasets]
 
 
-def attr(ds, key, default=None):
-    """An attribute as a plain Python value (netCDF gives numpy scalars or 1-element arrays)."""
-    value = ds.attrs.get(key, default)
-    if isinstance(value, np.ndarray) and value.size == 1:
-        value = value.item()
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, bytes):
-        value = value.decode()
-    return value
-
-
 def number(value):
     """``value`` as a float, NaN if it is not a number."""
     try:
         return float(value)
     except (TypeError, ValueError):
         return np.nan
-
-
-def is_converged(ds):
-    """True only if the file says ``converged == 1``; a missing or unreadable flag is False."""
-    value = attr(ds, "converged", 0)
-    if isinstance(value, str):
-        return value.strip().lower() in ("1", "true", "yes")
-    try:
-        return int(value) == 1
-    except (TypeError, ValueError):
-        return False
 
 
 def model_of(ds):
@@ -318,16 +296,20 @@ def add_title(fig, heading, datasets=(), extra="", paper=""):
     fig.suptitle(f"{heading}{sub}", fontsize=11)
 
 
-def add_legend(fig, axes):
-    """One legend for the figure, below the panels, each label once."""
+def add_legend(fig, axes, order=None, ncol=None):
+    """One legend for the figure, below the panels, each label once (in the order of
+    ``order(labels)`` if given; at most ``ncol`` columns, by default from the longest label)."""
     seen = {}
     for ax in axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             seen.setdefault(label, handle)
     if seen:
-        longest = max(map(len, seen))
-        ncol = min(len(seen), 3 if longest <= 30 else 2 if longest <= 48 else 1)
-        fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncol=ncol,
+        labels = order(list(seen)) if order is not None else list(seen)
+        if ncol is None:
+            longest = max(map(len, labels))
+            ncol = 3 if longest <= 30 else 2 if longest <= 48 else 1
+        ncol = min(len(labels), ncol)
+        fig.legend([seen[k] for k in labels], labels, loc="outside lower center", ncol=ncol,
                    fontsize=9, frameon=False)
 
 

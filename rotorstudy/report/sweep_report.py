@@ -21,7 +21,7 @@ from matplotlib.patches import Patch, Rectangle
 from matplotlib.transforms import blended_transform_factory
 
 from ..states import MODELS
-from .common import MODEL_COLORS, new_figure, write_text
+from .common import MODEL_COLORS, add_legend, new_figure, write_text
 from .series import axis_label
 from .sweep_metrics import sweep_rows, within_up_to
 
@@ -238,15 +238,9 @@ def _map_row(ds, axes):
                       fontsize=10)
 
 
-def _legend(fig, axes):
-    """One legend below the panels: the models first (M1 ... M4), then the marks."""
-    seen = {}
-    for ax in axes:
-        for handle, label in zip(*ax.get_legend_handles_labels()):
-            seen.setdefault(label, handle)
-    order = sorted(seen, key=lambda k: (k not in MODELS, MODELS.index(k) if k in MODELS else 0))
-    fig.legend([seen[k] for k in order], order, loc="outside lower center",
-               ncol=min(len(order), 4), fontsize=9, frameon=False)
+def _models_first(labels):
+    """The models (M1 ... M4) first, then the marks, each group in its own order."""
+    return sorted(labels, key=lambda k: (k not in MODELS, MODELS.index(k) if k in MODELS else 0))
 
 
 def map_figure(datasets, heading="Model-selection map"):
@@ -270,7 +264,7 @@ def map_figure(datasets, heading="Model-selection map"):
     fig.suptitle(f"{heading}: each model against the reference at the same point, over the "
                  "manoeuvre's aggressiveness\n(RMS over the horizon; solve time: Newton "
                  "iterations after JIT warm-up, wall time of this run)", fontsize=11)
-    _legend(fig, axes)
+    add_legend(fig, axes, order=_models_first, ncol=4)
     return fig
 
 
