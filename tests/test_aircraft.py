@@ -35,6 +35,7 @@ BAD = [
     (("main_rotor", "radius"), "4.91 m", "main_rotor.radius", "a number > 0"),
     (("main_rotor", "n_blades"), 2, "main_rotor.n_blades", "an integer >= 3 and <= 12"),
     (("main_rotor", "n_blades"), 4.0, "main_rotor.n_blades", "integer"),
+    (("main_rotor", "n_gauss"), 2, "main_rotor.n_gauss", "an integer >= 3 and <= 40"),
     (("main_rotor", "hinge"), "teetering", "main_rotor.hinge",
      "one of: 'centre_spring', 'offset_hinge'"),
     (("main_rotor", "hinge_offset_ratio"), 0.1, "main_rotor.hinge_offset_ratio", "centre_spring"),

@@ -33,7 +33,8 @@ main_rotor:
   hub_height: 1.48        # m             Padfield, hub above the CG
   cg_ahead_of_hub: 0.080  # m             Padfield, CG ahead of the rotor reference point
   shaft_tilt: 0.05236     # rad           Padfield, 3 deg forward
-  n_gauss: 8              # -             Gauss-Legendre points along the span (numerics)
+  n_gauss: 3              # -             Gauss-Legendre points along the span (numerics): exact here, the
+                          #               section loads are polynomials of degree <= 4 in r (rotorstudy/kernels/rotor.py)
   rotor_time_factor: 1.0 # -             multiplies the rotor states' derivatives (1: the physical model; large: quasi-static rotor, a numerical experiment)
 
 tail_rotor:

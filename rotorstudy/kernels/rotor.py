@@ -11,6 +11,16 @@ Section loads are the paper's quasi-linear Eq. 25 with drag delta_0 + delta_2 C_
 from the hinge (or root cut-out) to the tip by Gauss–Legendre. No ordering scheme: the blade
 kinematics (hub motion, body rates, flap angle and rate) enter with their exact trigonometric form.
 
+Spanwise quadrature is exact with 3 points (``main_rotor.n_gauss: 3``). Along one blade at one
+instant, the section velocities u_T, u_P and the pitch are linear in r (linear twist, inflow
+lambda_0 + r/R (lambda_1c cos + lambda_1s sin), rigid blade), the lift slope, chord and profile
+drag do not depend on r, so the section forces are cubic in r and every integrand (forces,
+their moments about the hub and the hinge, the lift-moment coefficients) is a polynomial of
+degree <= 4; n-point Gauss–Legendre integrates degree 2n - 1 exactly. Measured: 3 points agree
+with 8 and 20 to rounding (5e-12) at random states; 2 do not (tests/test_rotor_integrals.py).
+Assumption: anything that makes the section loads non-polynomial in r (tip loss, stall,
+compressibility, a nonlinear twist or inflow) needs more points.
+
 Assumptions named here:
 - uniform blade mass from the hinge to the tip, so that S_beta = 1.5 I_beta / (R - e) and blade
   mass 3 I_beta / (R - e)^2;

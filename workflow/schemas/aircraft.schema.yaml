@@ -107,7 +107,7 @@ properties:
         maximum: 10
         description: "CG ahead of the rotor reference point [m]"
       shaft_tilt: {$ref: "#/$defs/angle", description: "shaft tilted forward [rad]"}
-      n_gauss: {type: integer, minimum: 2, maximum: 40, description: "Gauss-Legendre points along the span [-]"}
+      n_gauss: {type: integer, minimum: 3, maximum: 40, description: "Gauss-Legendre points along the span [-]; 3 integrate the blade-element loads exactly (polynomials of degree <= 4 in r), 2 do not"}
       rotor_time_factor:
         type: number
         exclusiveMinimum: 0
