@@ -12,36 +12,88 @@ either way it vanishes in trim. M1 follows the same switch (rotorstudy.linear.li
 import numpy as np
 
 from .jit import njit
-from .m4 import D_FLAP_BODY_ACC, D_SIZE, N3, N4, _KINEMATIC_ONLY, _kinematic_column, m4_rhs_diag, solve_or_nan
-from .params import P_NB, P_OMEGA, P_QS_ACC
+from .airframe import empennage, fuselage, tail_rotor
+from .inflow import inflow_rates
+from .m4 import N3, N4, _KINEMATIC_ONLY, _kinematic_column, solve_or_nan
+from .params import (
+    P_FWASH, P_G, P_IBETA, P_INFLOW_FB, P_INFLOW_SKEW, P_KROTOR, P_NB, P_OMEGA, P_QS_ACC, P_R,
+)
+from .rigidbody import gravity_body, kinematics, load_accelerations, rigid_body_accelerations
+from .rotor import (
+    RO_CC, RO_CHI, RO_CPL, RO_CS, RO_CT, RO_F, RO_FLAP, RO_M, RO_MU, RO_MUX, RO_MUY, RO_MUZ, RO_SIZE,
+    main_rotor,
+)
 
 @njit
 def rotor_residual(xfull, u, P, n_az, t0, res, body):
     """Passage-averaged inflow rates and MBC flap accelerations (6) and rigid-body derivatives (12).
 
-    xfull has its flap rates (15:18) set to zero by the caller. Averages over n_az equally spaced
-    times in one blade passage starting at t0. The flap accelerations include the blades'
-    inertial response to the body accelerations when the modelling switch
-    ``qs_rotor_body_acceleration`` is 1 (the quasi-static rotor of M3), and leave it out when 0.
+    xfull has its flap rates (15:18) set to zero by the caller. The average over n_az equally
+    spaced times in one blade passage starting at t0 of M4's right-hand side
+    (:func:`rotorstudy.kernels.m4.m4_rhs_diag`: the same terms in the same form). The flap
+    accelerations include the blades' inertial response to the body accelerations when the
+    modelling switch ``qs_rotor_body_acceleration`` is 1 (the quasi-static rotor of M3), and
+    leave it out when 0.
+
+    Only the main rotor turns with the blades: gravity, the tail rotor, fuselage and empennage
+    loads, the kinematics and the nonlinear part of the inflow equations (mass flow and wake
+    skew, functions of the hub velocity and lambda_0) do not depend on t, so they are evaluated
+    once; the rigid-body accelerations and the inflow equations are affine in the rotor loads,
+    so the average of the rotor loads goes through them (the accelerations as those without the
+    main rotor plus :func:`rotorstudy.kernels.rigidbody.load_accelerations` of its loads); the flap rows, whose coupling to the
+    body accelerations is a product of two azimuth-dependent terms, are averaged azimuth by
+    azimuth. Equal to averaging m4_rhs_diag to rounding (tests/test_rotor_integrals.py).
     """
     keep_acc = P[P_QS_ACC]
     nb = P[P_NB]
     om = P[P_OMEGA]
+    ib = P[P_IBETA]
     tp = 2.0 * np.pi / (nb * om)
-    for i in range(6):
-        res[i] = 0.0
-    for i in range(N3):
-        body[i] = 0.0
-    xdot = np.empty(N4, dtype=xfull.dtype)
-    diag = np.empty(D_SIZE, dtype=xfull.dtype)
+    x = xfull
+    dt = x.dtype
+    gb = gravity_body(x[6], x[7], P[P_G], x)
+    ro = np.empty(RO_SIZE, dtype=dt)
+    other = np.zeros(6, dtype=dt)                 # loads of everything but the main rotor
+    tail_rotor(x, u, P, other)
+    empennage(x, P, other)
+    acc0 = np.empty(6, dtype=dt)                  # body accelerations without the main rotor
+    dacc = np.empty(6, dtype=dt)                  # those of the main rotor's loads alone
+    avg = np.zeros(6 + 3, dtype=dt)               # main-rotor loads, then C_T, C_s, C_c
+    flap = np.zeros(3, dtype=dt)
     for j in range(n_az):
         t = t0 + tp * j / n_az
-        m4_rhs_diag(xfull, u, t, P, xdot, diag)
+        main_rotor(x, u, t, P, gb, ro)
+        if j == 0:
+            # the fuselage sees the rotor's downwash, a function of lambda_0 and the wake skew
+            # (azimuth-independent: from the hub velocity and the inflow state)
+            wash = P[P_FWASH] * x[12] * om * P[P_R] * np.cos(ro[RO_CHI]) * np.cos(ro[RO_CHI])
+            fuselage(x, wash, P, other)
+            rigid_body_accelerations(x, other[0:3], other[3:6], P, acc0)
+        for i in range(6):
+            avg[i] += ro[RO_F + i] / n_az
+        avg[6] += ro[RO_CT] / n_az
+        avg[7] += ro[RO_CS] / n_az
+        avg[8] += ro[RO_CC] / n_az
+        load_accelerations(ro[RO_F], ro[RO_F + 1], ro[RO_F + 2], ro[RO_M], ro[RO_M + 1],
+                           ro[RO_M + 2], P, dacc)
         for i in range(3):
-            res[i] += xdot[12 + i] / n_az
-            res[3 + i] += (xdot[15 + i] - (1.0 - keep_acc) * diag[D_FLAP_BODY_ACC + i]) / n_az
-        for i in range(N3):
-            body[i] += xdot[i] / n_az
+            c = 0.0 * acc0[0]
+            for k in range(6):
+                c += ro[RO_CPL + 6 * i + k] * (acc0[k] + dacc[k])
+            flap[i] += (ro[RO_FLAP + i] - keep_acc * c) / (ib * n_az)
+    load_accelerations(avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], P, dacc)
+    for i in range(6):
+        body[i] = acc0[i] + dacc[i]
+    kinematics(x, body)
+    fb = P[P_INFLOW_FB]
+    rates = np.empty(15, dtype=dt)
+    inflow_rates(x[12], x[13], x[14], avg[6], fb * avg[7], fb * avg[8], ro[RO_MU], ro[RO_MUX],
+                 ro[RO_MUY], ro[RO_MUZ], om, rates, 12, P[P_INFLOW_SKEW])
+    # M4's rotor_time_factor multiplies the rotor rows (1: the physical model)
+    k = P[P_KROTOR]
+    for i in range(3):
+        res[i] = k * rates[12 + i]
+        res[3 + i] = k * flap[i]
 
 
 # M4 indices of the quasi-static rotor unknowns of M3: lambda_0, lambda_1c, lambda_1s, beta_0, beta_1c, beta_1s

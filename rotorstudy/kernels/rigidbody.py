@@ -34,26 +34,36 @@ def rigid_body_accelerations(x, force, moment, P, out):
     x : ndarray  State, first 12 entries used (u v w p q r phi theta psi x_E y_N h).
     force : ndarray (3,)  Aerodynamic and rotor forces in body axes, gravity excluded [N].
     moment : ndarray (3,)  Moments about the centre of gravity in body axes [N m].
-    out : ndarray (6,)  Written in place.
+    out : ndarray (6,)  Written in place: the load part (:func:`load_accelerations`, affine
+        in the loads) plus gravity and the velocity-product terms.
     """
-    m = P[P_MASS]
     Ixx, Iyy, Izz, Ixz = P[P_IXX], P[P_IYY], P[P_IZZ], P[P_IXZ]
     u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
     gx, gy, gz = gravity_components(x[6], x[7], P[P_G])
-    out[0] = r * v - q * w + force[0] / m + gx
-    out[1] = p * w - r * u + force[1] / m + gy
-    out[2] = q * u - p * v + force[2] / m + gz
     # I w_dot = M - w x (I w), I = [[Ixx,0,-Ixz],[0,Iyy,0],[-Ixz,0,Izz]]
     hx = Ixx * p - Ixz * r
     hy = Iyy * q
     hz = Izz * r - Ixz * p
-    bx = moment[0] - (q * hz - r * hy)
-    by = moment[1] - (r * hx - p * hz)
-    bz = moment[2] - (p * hy - q * hx)
+    load_accelerations(force[0], force[1], force[2], moment[0] - (q * hz - r * hy),
+                       moment[1] - (r * hx - p * hz), moment[2] - (p * hy - q * hx), P, out)
+    out[0] += r * v - q * w + gx
+    out[1] += p * w - r * u + gy
+    out[2] += q * u - p * v + gz
+
+
+@njit
+def load_accelerations(fx, fy, fz, mx, my, mz, P, out):
+    """The accelerations that the loads (fx, fy, fz) [N] and (mx, my, mz) [N m] about the CG
+    alone give the rigid body: force / m and I^-1 moment, written to out[0:6]."""
+    m = P[P_MASS]
+    Ixx, Iyy, Izz, Ixz = P[P_IXX], P[P_IYY], P[P_IZZ], P[P_IXZ]
     det = Ixx * Izz - Ixz * Ixz
-    out[3] = (Izz * bx + Ixz * bz) / det
-    out[4] = by / Iyy
-    out[5] = (Ixz * bx + Ixx * bz) / det
+    out[0] = fx / m
+    out[1] = fy / m
+    out[2] = fz / m
+    out[3] = (Izz * mx + Ixz * mz) / det
+    out[4] = my / Iyy
+    out[5] = (Ixz * mx + Ixx * mz) / det
 
 
 @njit
