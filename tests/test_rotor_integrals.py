@@ -1,21 +1,23 @@
-"""The rotor's integrals: along the span (Gauss-Legendre, exact with 3 points) and over a blade
-passage (M3's quasi-static rotor residual, the average of M4's right-hand side).
+"""The rotor's integrals and the shortcuts their structure allows, each against its definition.
 
-The spanwise rule:
-
-Every spanwise integrand of rotorstudy.kernels.rotor.main_rotor is a polynomial of degree <= 4
-in r (module docstring there), so 3 points (exact to degree 5) give the integrals of 8 or 20
-points to rounding, for the M4 right-hand side and its diagnostics at any state; 2 points
-(exact to degree 3) do not. A spanwise term that is not polynomial (tip loss, stall) would
-break the first assertion and call for more points.
+- Along the span: every integrand of rotorstudy.kernels.rotor.main_rotor is a polynomial of
+  degree <= 4 in r (module docstring there), so 3 Gauss-Legendre points (exact to degree 5)
+  give the integrals of 8 or 20 points to rounding, for M4's right-hand side and diagnostics at
+  any state; 2 points (exact to degree 3) do not. A spanwise term that is not polynomial (tip
+  loss, stall) would break the first assertion and call for more points.
+- Over a blade passage: M3's rotor residual, which evaluates the azimuth-independent terms
+  once, equals the average of M4's right-hand side.
+- Derivatives: M3's implicit-function Jacobians (airframe terms reused along the rotor states
+  and main-rotor controls, those controls' columns as unit-step differences of an affine map)
+  and M4's f_u equal complex steps of the whole model.
 """
 import numpy as np
 import pytest
 
 from rotorstudy.aircraft import aircraft_from_dict
 from rotorstudy.kernels import params as kp
-from rotorstudy.kernels.m3 import rotor_residual
-from rotorstudy.kernels.m4 import D_FLAP_BODY_ACC, D_SIZE, m4_rhs_diag
+from rotorstudy.kernels.m3 import _ROTOR_IDX as ROTOR_IDX, m3_fu_ws, m3_jacobians, rotor_residual
+from rotorstudy.kernels.m4 import D_FLAP_BODY_ACC, D_SIZE, m4_fu, m4_jacobians, m4_rhs, m4_rhs_diag
 
 
 def with_points(ac, ng, **main_rotor):
@@ -134,3 +136,77 @@ def test_m3_rotor_residual_is_the_passage_average_of_m4(bo105, with_acc):
         fd = np.concatenate([rp - rm, bp - bm]) / (2 * d)
         cs = np.concatenate([resc.imag, bodyc.imag]) / h
         np.testing.assert_allclose(cs, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
+
+
+def ift_by_complex_steps(x, u, P, n_az, rotor):
+    """M3's f_x, f_u by the implicit-function theorem with every partial derivative a complex
+    step of the whole rotor residual (the reference for the shortcuts in m3._m3_ift)."""
+    h = 1e-30
+    xf = np.zeros(21, dtype=np.complex128)
+    xf[:12] = x
+    xf[ROTOR_IDX] = rotor
+    uc = u.astype(np.complex128)
+    res = np.empty(6, dtype=np.complex128)
+    body = np.empty(12, dtype=np.complex128)
+    cols = []
+    for j in list(ROTOR_IDX) + list(range(8)) + [21 + c for c in range(4)]:
+        if j < 21:
+            xf[j] += 1j * h
+        else:
+            uc[j - 21] += 1j * h
+        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
+        xf.imag[:] = 0.0
+        uc.imag[:] = 0.0
+        cols.append(np.concatenate([res.imag, body.imag]) / h)
+    C = np.array(cols).T
+    Rr, Br = C[:6, :6], C[6:, :6]
+    D = C[6:, 6:] - Br @ np.linalg.solve(Rr, C[:6, 6:])
+    return D[:, :8], D[:, 8:]
+
+
+@pytest.mark.parametrize("flight", ["hover", "v60"])
+def test_m3_jacobians_equal_complex_steps_of_the_whole_residual(bo105, flight, trim_hover,
+                                                                trim_v60):
+    """m3_jacobians reuses the airframe terms along the rotor states and main-rotor controls and
+    takes the main-rotor control columns as unit-step differences (the residual is affine in
+    them): both exact, so f_x and f_u equal the complex-step reference to rounding. A term
+    nonlinear in the blade pitch would make the unit-step column a secant and fail this."""
+    tr = trim_hover if flight == "hover" else trim_v60
+    P = bo105.params
+    rng = np.random.default_rng(11)
+    for _ in range(4):
+        x = tr.x[:12].copy()
+        x[0:6] += rng.normal(0.0, [3.0, 3.0, 2.0, 0.2, 0.2, 0.2])
+        x[6:8] += rng.normal(0.0, 0.1, 2)
+        u = tr.u + rng.normal(0.0, 0.02, 4)
+        rotor = np.concatenate([tr.x[12:15], tr.x[18:21]])
+        f, fx, fu = m3_jacobians(x, u, P, 2, rotor)        # rotor: now the solution at (x, u)
+        fx_ref, fu_ref = ift_by_complex_steps(x, u, P, 2, rotor)
+        np.testing.assert_allclose(fu, fu_ref, rtol=1e-9, atol=1e-9 * np.abs(fu_ref).max())
+        np.testing.assert_allclose(fx[:, :8], fx_ref, rtol=1e-9,
+                                   atol=1e-9 * np.abs(fx_ref).max())
+        fu_only = m3_fu_ws(x, u, P, 2, rotor.copy(), np.zeros((6, 6)))
+        np.testing.assert_allclose(fu_only, fu_ref, rtol=1e-9, atol=1e-9 * np.abs(fu_ref).max())
+
+
+@pytest.mark.parametrize("flight", ["hover", "v60"])
+def test_m4_control_jacobian_equals_complex_steps(bo105, flight, trim_hover, trim_v60):
+    """M4's f_u (main-rotor columns by unit-step differences, the model being affine in them)
+    equals the complex-step derivative to rounding, at states away from trim."""
+    tr = trim_hover if flight == "hover" else trim_v60
+    P = bo105.params
+    rng = np.random.default_rng(12)
+    h = 1e-30
+    for _ in range(4):
+        x = tr.x.copy()
+        x[0:6] += rng.normal(0.0, [3.0, 3.0, 2.0, 0.2, 0.2, 0.2])
+        x[12:21] += rng.normal(0.0, 0.01, 9)
+        u = tr.u + rng.normal(0.0, 0.02, 4)
+        t = rng.uniform(0.0, 0.1)
+        ref = np.empty((21, 4))
+        for c in range(4):
+            uc = u.astype(np.complex128)
+            uc[c] += 1j * h
+            ref[:, c] = m4_rhs(x.astype(np.complex128), uc, t, P).imag / h
+        for fu in (m4_fu(x, u, t, P), m4_jacobians(x, u, t, P)[2]):
+            np.testing.assert_allclose(fu, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())

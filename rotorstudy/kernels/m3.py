@@ -18,11 +18,16 @@ from .m4 import N3, N4, _KINEMATIC_ONLY, _kinematic_column, solve_or_nan
 from .params import (
     P_FWASH, P_G, P_IBETA, P_INFLOW_FB, P_INFLOW_SKEW, P_KROTOR, P_NB, P_OMEGA, P_QS_ACC, P_R,
 )
-from .rigidbody import gravity_body, kinematics, load_accelerations, rigid_body_accelerations
+from .rigidbody import gravity_components, kinematics, load_accelerations, rigid_body_accelerations
 from .rotor import (
     RO_CC, RO_CHI, RO_CPL, RO_CS, RO_CT, RO_F, RO_FLAP, RO_M, RO_MU, RO_MUX, RO_MUY, RO_MUZ, RO_SIZE,
     main_rotor,
 )
+
+#: layout of :func:`airframe_part`'s output: body accelerations without the main rotor and the
+#: fuselage (6), the kinematic rows 6-11 of the state derivative (6), gravity in body axes (3)
+AF_ACC, AF_KIN, AF_G, AF_SIZE = 0, 6, 12, 15
+
 
 @njit
 def rotor_residual(xfull, u, P, n_az, t0, res, body):
@@ -40,22 +45,52 @@ def rotor_residual(xfull, u, P, n_az, t0, res, body):
     skew, functions of the hub velocity and lambda_0) do not depend on t, so they are evaluated
     once; the rigid-body accelerations and the inflow equations are affine in the rotor loads,
     so the average of the rotor loads goes through them (the accelerations as those without the
-    main rotor plus :func:`rotorstudy.kernels.rigidbody.load_accelerations` of its loads); the flap rows, whose coupling to the
-    body accelerations is a product of two azimuth-dependent terms, are averaged azimuth by
-    azimuth. Equal to averaging m4_rhs_diag to rounding (tests/test_rotor_integrals.py).
+    main rotor plus :func:`rotorstudy.kernels.rigidbody.load_accelerations` of its loads); the
+    flap rows, whose coupling to the body accelerations is a product of two azimuth-dependent
+    terms, are averaged azimuth by azimuth. Equal to averaging m4_rhs_diag to rounding
+    (tests/test_rotor_integrals.py). Written as :func:`airframe_part` (what depends on the body
+    states and the pedal alone) and :func:`rotor_part` (the rest), so that derivatives along the
+    rotor states and the main-rotor controls reuse the first.
     """
+    fixed = np.empty(AF_SIZE, dtype=xfull.dtype)
+    airframe_part(xfull, u, P, fixed)
+    rotor_part(xfull, u, P, n_az, t0, fixed, res, body)
+
+
+@njit
+def airframe_part(x, u, P, fixed):
+    """The terms of :func:`rotor_residual` that depend on the body states x[0:8] and the pedal
+    u[3] only (not on the rotor states, the main-rotor controls or the azimuth), into fixed
+    (AF_SIZE): the body accelerations due to gravity, the velocity products, the tail rotor and
+    the empennage; the kinematic rows; gravity in body axes."""
+    other = np.zeros(6, dtype=x.dtype)
+    tail_rotor(x, u, P, other)
+    empennage(x, P, other)
+    acc = np.empty(6, dtype=x.dtype)
+    rigid_body_accelerations(x, other[0:3], other[3:6], P, acc)
+    kin = np.empty(N3, dtype=x.dtype)
+    kinematics(x, kin)
+    gx, gy, gz = gravity_components(x[6], x[7], P[P_G])
+    for i in range(6):
+        fixed[AF_ACC + i] = acc[i]
+        fixed[AF_KIN + i] = kin[6 + i]
+    fixed[AF_G + 0] = gx
+    fixed[AF_G + 1] = gy
+    fixed[AF_G + 2] = gz
+
+
+@njit
+def rotor_part(x, u, P, n_az, t0, fixed, res, body):
+    """:func:`rotor_residual` from :func:`airframe_part`'s output ``fixed`` (same dtype as x)."""
     keep_acc = P[P_QS_ACC]
     nb = P[P_NB]
     om = P[P_OMEGA]
     ib = P[P_IBETA]
     tp = 2.0 * np.pi / (nb * om)
-    x = xfull
     dt = x.dtype
-    gb = gravity_body(x[6], x[7], P[P_G], x)
+    gb = fixed[AF_G:AF_G + 3]
     ro = np.empty(RO_SIZE, dtype=dt)
-    other = np.zeros(6, dtype=dt)                 # loads of everything but the main rotor
-    tail_rotor(x, u, P, other)
-    empennage(x, P, other)
+    fus = np.zeros(6, dtype=dt)                   # fuselage loads
     acc0 = np.empty(6, dtype=dt)                  # body accelerations without the main rotor
     dacc = np.empty(6, dtype=dt)                  # those of the main rotor's loads alone
     avg = np.zeros(6 + 3, dtype=dt)               # main-rotor loads, then C_T, C_s, C_c
@@ -67,8 +102,10 @@ def rotor_residual(xfull, u, P, n_az, t0, res, body):
             # the fuselage sees the rotor's downwash, a function of lambda_0 and the wake skew
             # (azimuth-independent: from the hub velocity and the inflow state)
             wash = P[P_FWASH] * x[12] * om * P[P_R] * np.cos(ro[RO_CHI]) * np.cos(ro[RO_CHI])
-            fuselage(x, wash, P, other)
-            rigid_body_accelerations(x, other[0:3], other[3:6], P, acc0)
+            fuselage(x, wash, P, fus)
+            load_accelerations(fus[0], fus[1], fus[2], fus[3], fus[4], fus[5], P, dacc)
+            for i in range(6):
+                acc0[i] = fixed[AF_ACC + i] + dacc[i]
         for i in range(6):
             avg[i] += ro[RO_F + i] / n_az
         avg[6] += ro[RO_CT] / n_az
@@ -84,7 +121,7 @@ def rotor_residual(xfull, u, P, n_az, t0, res, body):
     load_accelerations(avg[0], avg[1], avg[2], avg[3], avg[4], avg[5], P, dacc)
     for i in range(6):
         body[i] = acc0[i] + dacc[i]
-    kinematics(x, body)
+        body[6 + i] = fixed[AF_KIN + i]
     fb = P[P_INFLOW_FB]
     rates = np.empty(15, dtype=dt)
     inflow_rates(x[12], x[13], x[14], avg[6], fb * avg[7], fb * avg[8], ro[RO_MU], ro[RO_MUX],
@@ -231,20 +268,33 @@ def _m3_ift(x, u, P, n_az, rotor, Jr, with_states):
 
     Returns f (12,) and D = B_z - B_r R_r^-1 R_z over the columns z: the 12 states and 4
     controls (``with_states``) or the 4 controls alone; kinematics-only state columns are left
-    zero here (their derivative is not through the rotor). Every partial derivative by complex
-    step of the passage-averaged M4 equations. ``rotor`` is the warm start, updated with the
-    real solution; ``Jr`` is overwritten with the exact R_r.
+    zero here (their derivative is not through the rotor). ``rotor`` is the warm start, updated
+    with the real solution; ``Jr`` is overwritten with the exact R_r.
+
+    Every partial derivative is exact: by complex step of the passage-averaged M4 equations,
+    except along the main-rotor controls delta_0, delta_1s, delta_1c, in which R and B are
+    affine (they enter only the blade pitch, to which the section loads are linear, and nothing
+    downstream of the loads is nonlinear in them), so a difference over a unit step is their
+    derivative to rounding (tests/test_rotor_integrals.py checks it against complex steps). Along the
+    rotor states and those controls the terms of :func:`airframe_part` do not change, so they
+    are evaluated once.
     """
     h = 1e-30
     f = _rotor_chord(x, u, P, n_az, rotor, Jr, 1e-12, 20)
+    xr = np.zeros(N4)
     xf = np.zeros(N4, dtype=np.complex128)
     uc = np.empty(4, dtype=np.complex128)
     for i in range(N3):
-        xf[i] = x[i]
+        xr[i] = x[i]
     for i in range(6):
-        xf[_ROTOR_IDX[i]] = rotor[i]
+        xr[_ROTOR_IDX[i]] = rotor[i]
+    for i in range(N4):
+        xf[i] = xr[i]
     for i in range(4):
         uc[i] = u[i]
+    fixed = np.empty(AF_SIZE)
+    airframe_part(xr, u, P, fixed)
+    fixed_c = fixed.astype(np.complex128)
     res = np.empty(6, dtype=np.complex128)
     body = np.empty(N3, dtype=np.complex128)
     Rr = np.empty((6, 6))
@@ -256,14 +306,29 @@ def _m3_ift(x, u, P, n_az, rotor, Jr, with_states):
     for j in range(6):
         idx = _ROTOR_IDX[j]
         xf[idx] = rotor[j] + 1j * h
-        rotor_residual(xf, uc, P, n_az, 0.0, res, body)
+        rotor_part(xf, uc, P, n_az, 0.0, fixed_c, res, body)
         xf[idx] = rotor[j]
         for i in range(6):
             Rr[i, j] = res[i].imag / h
         for i in range(N3):
             Br[i, j] = body[i].imag / h
+    res0 = np.empty(6)
+    body0 = np.empty(N3)
+    res1 = np.empty(6)
+    body1 = np.empty(N3)
+    rotor_part(xr, u, P, n_az, 0.0, fixed, res0, body0)
+    up = u.copy()
     for k in range(nc):
         g = first + k
+        if N3 <= g < N3 + 3:                  # main-rotor control: affine, unit step
+            up[g - N3] = u[g - N3] + 1.0
+            rotor_part(xr, up, P, n_az, 0.0, fixed, res1, body1)
+            up[g - N3] = u[g - N3]
+            for i in range(6):
+                Rz[i, k] = res1[i] - res0[i]
+            for i in range(N3):
+                Bz[i, k] = body1[i] - body0[i]
+            continue
         if g < N3:
             if _KINEMATIC_ONLY[g]:
                 continue

@@ -152,7 +152,8 @@ def _kinematic_column(x, j, fx):
 
 @njit
 def m4_jacobians(x, u, t, P):
-    """M4 derivative f (21,) and its exact Jacobians f_x (21, 21), f_u (21, 4) by complex step.
+    """M4 derivative f (21,) and its exact Jacobians f_x (21, 21), f_u (21, 4) by complex step
+    (f_u's main-rotor columns by exact unit-step differences: :func:`_control_columns`).
 
     Every kernel on the path is written to run on complex numbers (analytic operations only,
     branches on real parts), so f(x + i h e_j) = f(x) + i h f_x e_j + O(h^2) with no
@@ -178,27 +179,46 @@ def m4_jacobians(x, u, t, P):
         xc[j] = x[j]
         for i in range(N4):
             fx[i, j] = d[i].imag / h
-    return f, fx, m4_fu(x, u, t, P)
+    fu = np.empty((N4, m))
+    _control_columns(x, u, t, P, f, fu)
+    return f, fx, fu
 
 @njit
 def m4_fu(x, u, t, P):
-    """M4 control Jacobian f_u (21, 4) alone, by complex step (4 model calls).
+    """M4 control Jacobian f_u (21, 4) alone (for the control law's Newton iteration, which needs
+    f_u but not f_x): see :func:`_control_columns`."""
+    fu = np.empty((N4, u.shape[0]))
+    _control_columns(x, u, t, P, m4_rhs(x, u, t, P), fu)
+    return fu
 
-    For the control law's Newton iteration, which needs f_u but not f_x.
-    """
+
+@njit
+def _control_columns(x, u, t, P, f, fu):
+    """f_u (21, 4) into fu, exact: the pedal column by complex step; the main-rotor controls
+    delta_0, delta_1s, delta_1c by differences over a unit step from f = f(x, u), since M4's
+    right-hand side is affine in them (they enter only the blade pitch, to which the section
+    loads are linear; nothing downstream of the rotor loads is nonlinear in them: the rigid
+    body and inflow equations are affine in the loads, the flap rows' coupling to the body
+    accelerations depends on the flap angles only), which gives the derivative to rounding
+    (tests/test_rotor_integrals.py checks both against complex steps)."""
     h = 1e-30
     m = u.shape[0]
+    up = u.copy()
+    for j in range(3):
+        up[j] = u[j] + 1.0
+        d = m4_rhs(x, up, t, P)
+        up[j] = u[j]
+        for i in range(N4):
+            fu[i, j] = d[i] - f[i]
     xc = np.empty(x.shape[0], dtype=np.complex128)
     uc = np.empty(m, dtype=np.complex128)
     for i in range(x.shape[0]):
         xc[i] = x[i]
     for i in range(m):
         uc[i] = u[i]
-    fu = np.empty((N4, m))
-    for j in range(m):
+    for j in range(3, m):
         uc[j] = u[j] + 1j * h
         d = m4_rhs(xc, uc, t, P)
         uc[j] = u[j]
         for i in range(N4):
             fu[i, j] = d[i].imag / h
-    return fu
