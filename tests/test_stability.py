@@ -277,6 +277,24 @@ def test_match_roots_pairs_nearest():
     np.testing.assert_array_equal(pairs[:, 0], sort_eigenvalues(a))
 
 
+def test_match_roots_breaks_ties_the_same_way_whatever_the_rounding():
+    """A complex pair against two real roots is an exact tie (|p - r| = |conj(p) - r|): the
+    pairing must not depend on the order of the inputs or on rounding-level changes elsewhere
+    (the hover heave-yaw row of the validation table flipped between runs before)."""
+    pub = [-0.3246 + 0.005291j, -0.3246 - 0.005291j, -3.836, 0.2361 + 0.5248j, 0.2361 - 0.5248j]
+    ours = [-0.3415, -0.314, -3.949, 0.2804 + 0.5698j, 0.2804 - 0.5698j]
+    ref = match_roots(pub, ours)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        perm = rng.permutation(len(ours))
+        jitter = np.array(ours)[perm] * (1.0 + 1e-15 * rng.standard_normal(len(ours)))
+        got = match_roots(pub, jitter)
+        np.testing.assert_allclose(got, ref, rtol=1e-13)
+    # the canonical order: the partners rise with the published roots' (imag, real) order
+    pair = {complex(x): complex(y) for x, y in ref}
+    assert pair[-0.3246 - 0.005291j] == -0.3415 and pair[-0.3246 + 0.005291j] == -0.314
+
+
 def test_match_roots_unequal_lengths():
     pairs = match_roots([-1.0, -3.0], [-2.9, -1.1, -20.0])
     assert pairs.shape == (3, 2)

@@ -59,7 +59,7 @@ def rotor_residual(xfull, u, P, n_az, t0, res, body):
 
 @njit
 def airframe_part(x, u, P, fixed):
-    """The terms of :func:`rotor_residual` that depend on the body states x[0:8] and the pedal
+    """The terms of :func:`rotor_residual` that depend on the body states x[0:9] and the pedal
     u[3] only (not on the rotor states, the main-rotor controls or the azimuth), into fixed
     (AF_SIZE): the body accelerations due to gravity, the velocity products, the tail rotor and
     the empennage; the kinematic rows; gravity in body axes."""

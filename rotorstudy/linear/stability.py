@@ -274,6 +274,30 @@ def floquet_exponents(Phi, period, reference=None):
     return np.concatenate([out, sort_eigenvalues(eta[rest])])
 
 
+def _break_ties(partner, dist, b):
+    """Make an optimal assignment canonical where it is not unique.
+
+    Swapping the partners of two roots of ``a`` that leaves the total distance unchanged (to
+    1e-12 relative) is a tie, which the assignment solver breaks by rounding: a complex pair of
+    ``a`` against two real roots of ``b`` is one (|p - r| = |conj(p) - r|). Ties are resolved so
+    that partners follow the order of ``a`` by (imaginary, real) part, so the pairing does not
+    flip when the roots change by rounding."""
+    idx = sorted(partner)
+    changed = True
+    while changed:
+        changed = False
+        for m, i in enumerate(idx):
+            for k in idx[m + 1:]:
+                j, l = partner[i], partner[k]
+                now = dist[i, j] + dist[k, l]
+                swap = dist[i, l] + dist[k, j]
+                tie = abs(now - swap) <= 1e-12 * max(1.0, now)
+                if tie and (b[j].imag, b[j].real) > (b[l].imag, b[l].real):
+                    partner[i], partner[k] = l, j
+                    changed = True
+    return partner
+
+
 def match_roots(a, b):
     """Pair two sets of roots for a side-by-side table (minimum total distance assignment).
 
@@ -304,7 +328,7 @@ def match_roots(a, b):
         return np.array(rows, dtype=complex).reshape(-1, 2)
     dist = np.abs(a[:, None] - b[None, :])
     ia, ib = linear_sum_assignment(dist)
-    partner = dict(zip(ia.tolist(), ib.tolist()))
+    partner = _break_ties(dict(zip(ia.tolist(), ib.tolist())), dist, b)
     rows = []
     for i in range(a.size):
         rows.append((a[i], b[partner[i]] if i in partner else nan))
