@@ -4,7 +4,7 @@ import numpy as np
 from .inflow import atan2c
 from .jit import njit
 from .params import (
-    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FX, P_FY, P_FZ, P_OMTR, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
+    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FWASH, P_FX, P_FY, P_FZ, P_OMEGA, P_OMTR, P_R, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
 )
 
 
@@ -68,6 +68,14 @@ def tail_rotor(x, u, P, out):
 @njit
 def _cubic(P, k, a):
     return P[k] + a * (P[k + 1] + a * (P[k + 2] + a * P[k + 3]))
+
+
+@njit
+def fuselage_downwash(lam0, chi, P):
+    """Main-rotor downwash at the fuselage along the shaft [m/s]: the wash factor times the
+    mean induced velocity lambda_0 Omega R, times cos^2 of the wake skew chi [rad] (the wake
+    passes behind the fuselage as it skews)."""
+    return P[P_FWASH] * lam0 * (P[P_OMEGA] * P[P_R]) * np.cos(chi) * np.cos(chi)
 
 
 @njit

@@ -12,11 +12,11 @@ either way it vanishes in trim. M1 follows the same switch (rotorstudy.linear.li
 import numpy as np
 
 from .jit import njit
-from .airframe import empennage, fuselage, tail_rotor
+from .airframe import empennage, fuselage, fuselage_downwash, tail_rotor
 from .inflow import inflow_rates
 from .m4 import N3, N4, _KINEMATIC_ONLY, _kinematic_column, solve_or_nan
 from .params import (
-    P_FWASH, P_G, P_IBETA, P_INFLOW_FB, P_INFLOW_SKEW, P_KROTOR, P_NB, P_OMEGA, P_QS_ACC, P_R,
+    P_G, P_IBETA, P_INFLOW_FB, P_INFLOW_SKEW, P_KROTOR, P_NB, P_OMEGA, P_QS_ACC,
 )
 from .rigidbody import gravity_components, kinematics, load_accelerations, rigid_body_accelerations
 from .rotor import (
@@ -49,8 +49,9 @@ def rotor_residual(xfull, u, P, n_az, t0, res, body):
     flap rows, whose coupling to the body accelerations is a product of two azimuth-dependent
     terms, are averaged azimuth by azimuth. Equal to averaging m4_rhs_diag to rounding
     (tests/test_rotor_integrals.py). Written as :func:`airframe_part` (what depends on the body
-    states and the pedal alone) and :func:`rotor_part` (the rest), so that derivatives along the
-    rotor states and the main-rotor controls reuse the first.
+    states and the pedal alone) and :func:`rotor_part` (the rest), so that the rotor solves
+    (which vary the rotor states at fixed x, u) and the derivatives along the rotor states and
+    the main-rotor controls evaluate the first once.
     """
     fixed = np.empty(AF_SIZE, dtype=xfull.dtype)
     airframe_part(xfull, u, P, fixed)
@@ -101,8 +102,7 @@ def rotor_part(x, u, P, n_az, t0, fixed, res, body):
         if j == 0:
             # the fuselage sees the rotor's downwash, a function of lambda_0 and the wake skew
             # (azimuth-independent: from the hub velocity and the inflow state)
-            wash = P[P_FWASH] * x[12] * om * P[P_R] * np.cos(ro[RO_CHI]) * np.cos(ro[RO_CHI])
-            fuselage(x, wash, P, fus)
+            fuselage(x, fuselage_downwash(x[12], ro[RO_CHI], P), P, fus)
             load_accelerations(fus[0], fus[1], fus[2], fus[3], fus[4], fus[5], P, dacc)
             for i in range(6):
                 acc0[i] = fixed[AF_ACC + i] + dacc[i]
@@ -123,13 +123,13 @@ def rotor_part(x, u, P, n_az, t0, fixed, res, body):
         body[i] = acc0[i] + dacc[i]
         body[6 + i] = fixed[AF_KIN + i]
     fb = P[P_INFLOW_FB]
-    rates = np.empty(15, dtype=dt)
+    rates = np.empty(3, dtype=dt)
     inflow_rates(x[12], x[13], x[14], avg[6], fb * avg[7], fb * avg[8], ro[RO_MU], ro[RO_MUX],
-                 ro[RO_MUY], ro[RO_MUZ], om, rates, 12, P[P_INFLOW_SKEW])
+                 ro[RO_MUY], ro[RO_MUZ], om, rates, 0, P[P_INFLOW_SKEW])
     # M4's rotor_time_factor multiplies the rotor rows (1: the physical model)
     k = P[P_KROTOR]
     for i in range(3):
-        res[i] = k * rates[12 + i]
+        res[i] = k * rates[i]
         res[3 + i] = k * flap[i]
 
 
@@ -171,7 +171,9 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
     nev = 0
     for i in range(6):
         xf[_ROTOR_IDX[i]] = rotor[i]
-    rotor_residual(xf, u, P, n_az, 0.0, res, body)
+    fixed = np.empty(AF_SIZE, dtype=x.dtype)      # x and u are fixed here: evaluated once
+    airframe_part(xf, u, P, fixed)
+    rotor_part(xf, u, P, n_az, 0.0, fixed, res, body)
     nev += 1
     nrm = _scaled_norm(res, om)
     while nrm > tol and it < max_iter:
@@ -179,7 +181,7 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
             idx = _ROTOR_IDX[j]
             old = xf[idx]
             xf[idx] = old + hstep[j]
-            rotor_residual(xf, u, P, n_az, 0.0, res2, body2)
+            rotor_part(xf, u, P, n_az, 0.0, fixed, res2, body2)
             nev += 1
             xf[idx] = old
             for i in range(6):
@@ -191,7 +193,7 @@ def m3_rotor_state(x, u, P, n_az, rotor, tol, max_iter):
         for _ in range(30):
             for j in range(6):
                 xf[_ROTOR_IDX[j]] = xold[_ROTOR_IDX[j]] + alpha * dz[j]
-            rotor_residual(xf, u, P, n_az, 0.0, res2, body2)
+            rotor_part(xf, u, P, n_az, 0.0, fixed, res2, body2)
             nev += 1
             nnew = _scaled_norm(res2, om)
             # at a converged root take the full step: it carries a complex step's derivative
@@ -238,7 +240,9 @@ def _rotor_chord(x, u, P, n_az, rotor, Jr, tol, max_iter):
     body = np.empty(N3)
     for i in range(6):
         xf[_ROTOR_IDX[i]] = rotor[i]
-    rotor_residual(xf, u, P, n_az, 0.0, res, body)
+    fixed = np.empty(AF_SIZE)                     # x and u are fixed here: evaluated once
+    airframe_part(xf, u, P, fixed)
+    rotor_part(xf, u, P, n_az, 0.0, fixed, res, body)
     nrm = _scaled_norm(res, om)
     it = 0
     while nrm > tol and it < max_iter:
@@ -248,7 +252,7 @@ def _rotor_chord(x, u, P, n_az, rotor, Jr, tol, max_iter):
             rotor[j] = old[j] + dz[j]
             xf[_ROTOR_IDX[j]] = rotor[j]
         body_old = body.copy()
-        rotor_residual(xf, u, P, n_az, 0.0, res, body)
+        rotor_part(xf, u, P, n_az, 0.0, fixed, res, body)
         nnew = _scaled_norm(res, om)
         if not nnew < nrm:
             for j in range(6):

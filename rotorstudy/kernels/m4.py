@@ -7,10 +7,10 @@ and solved explicitly here. ``m4_implicit`` returns the residual M xdot - F for 
 """
 import numpy as np
 
-from .airframe import empennage, fuselage, tail_rotor
+from .airframe import empennage, fuselage, fuselage_downwash, tail_rotor
 from .inflow import inflow_rates
 from .jit import njit
-from .params import P_FWASH, P_G, P_IBETA, P_INFLOW_FB, P_INFLOW_SKEW, P_KROTOR, P_OMEGA, P_R
+from .params import P_G, P_IBETA, P_INFLOW_FB, P_INFLOW_SKEW, P_KROTOR, P_OMEGA
 from .rigidbody import gravity_body, kinematics, rigid_body_accelerations
 from .rotor import (
     RO_CC, RO_CHI, RO_CPL, RO_CS, RO_CT, RO_F, RO_FLAP, RO_M, RO_MU, RO_MUX, RO_MUY, RO_MUZ,
@@ -51,10 +51,8 @@ def m4_rhs_diag(x, u, t, P, xdot, diag):
         loads[j] = ro[RO_F + j]
     thrust_tr, power_tr = tail_rotor(x, u, P, loads)
     om = P[P_OMEGA]
-    vtip = om * P[P_R]
     chi = ro[RO_CHI]
-    wash = P[P_FWASH] * x[12] * vtip * np.cos(chi) * np.cos(chi)
-    fuselage(x, wash, P, loads)
+    fuselage(x, fuselage_downwash(x[12], chi, P), P, loads)
     empennage(x, P, loads)
     acc = np.empty(6, dtype=x.dtype)
     rigid_body_accelerations(x, loads[0:3], loads[3:6], P, acc)
