@@ -364,7 +364,7 @@ def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
     Jacobian for the chord iteration (:func:`_rotor_chord`; all zero: none yet), overwritten
     with the exact R_r here.
     """
-    f, D = _m3_ift(x, u, P, n_az, rotor, Jr, True)
+    f, D = _m3_ift(x, u, P, n_az, rotor, Jr, np.bool_(True))   # bool, not Literal
     fx = np.ascontiguousarray(D[:, 0:N3])
     for j in range(N3):
         if _KINEMATIC_ONLY[j]:
@@ -378,5 +378,5 @@ def m3_fu_ws(x, u, P, n_az, rotor, Jr):
     ``rotor`` is the warm start of the quasi-static rotor, updated with the solution at (x, u);
     ``Jr`` the rotor Jacobian of the chord iteration, overwritten with the exact R_r.
     """
-    f, D = _m3_ift(x, u, P, n_az, rotor, Jr, False)
+    f, D = _m3_ift(x, u, P, n_az, rotor, Jr, np.bool_(False))
     return D

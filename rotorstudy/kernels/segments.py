@@ -37,6 +37,11 @@ ENDS, VARIATIONAL, FD, TRAJECTORY = 0, 1, 2, 3
 #: Jacobian modes of a stage: none, Gauss-Newton (nonlinear dynamics), exact, exact but with
 #: the model's second derivatives of a segment's first stage (nonlinear dynamics)
 NO_JACOBIAN, GAUSS_NEWTON, EXACT, SEGMENT_HESSIAN = 0, 1, 2, 3
+# Literal arguments: a kernel called from a kernel with a constant argument (rk4(..., 0)) is
+# compiled once more for that constant's Literal type, and with it everything it calls: the whole
+# stage chain, model and rotor included, twice (a cold cache's first solve compiled for 131 s;
+# 95 s without the extra copies). Modes and step counts are therefore passed as np.int64(...)
+# values, which numba types as int64 (tests/test_kernel_cache.py: one signature per kernel).
 
 
 @njit
@@ -154,9 +159,10 @@ def _segment(task, j, Z, P, tgt, steps, base, ends, G, traj, ctrl, mode):
     ni = int(P[P_NI])
     nodus = np.empty((0, N_CONTROLS))
     one = np.empty((1, 1))
+    none = np.int64(NO_JACOBIAN)        # int64, not Literal[int](0) (see above)
     if task == ENDS:
         z = Z[j].copy()
-        ok = rk4(z, j * ni, ni, P, tgt, start(P, N), nodus, one, 0)
+        ok = rk4(z, j * ni, ni, P, tgt, start(P, N), nodus, one, none)
         if not ok:
             z[:] = np.nan
         ends[j] = z
@@ -177,7 +183,7 @@ def _segment(task, j, Z, P, tgt, steps, base, ends, G, traj, ctrl, mode):
             z[c] = Z[j, c] + steps[j, c]
             dz = z[c] - Z[j, c]          # the step actually taken (after rounding)
             # the same warm starts for every column
-            ok = rk4(z, j * ni, ni, P, tgt, start(P, N), nodus, one, 0)
+            ok = rk4(z, j * ni, ni, P, tgt, start(P, N), nodus, one, none)
             for a in range(N):
                 G[j, a, c] = (z[a] - base[j, a]) / dz if ok else np.nan
     else:
@@ -187,7 +193,7 @@ def _segment(task, j, Z, P, tgt, steps, base, ends, G, traj, ctrl, mode):
         for i in range(ni):
             s = j * ni + i
             traj[s] = z
-            ok = rk4(z, s, 1, P, tgt, ws, dus, one, 0)
+            ok = rk4(z, s, np.int64(1), P, tgt, ws, dus, one, none)
             ctrl[s] = dus[0]
             if not ok:
                 for r in range(i + 1, ni):
@@ -224,8 +230,8 @@ def segments(task, Z, P, tgt, steps, base, ends, G, traj, ctrl, mode):
     """
     ns = Z.shape[0] - 1
     for j in prange(ns):
-        _segment(task, j, Z, P, tgt, steps, base, ends, G, traj, ctrl,
-                 mode)
+        # np.int64: the parfor body sees j as uint64, its typing pass as int64 (two copies)
+        _segment(task, np.int64(j), Z, P, tgt, steps, base, ends, G, traj, ctrl, mode)
 
 
 @njit
@@ -234,7 +240,7 @@ def augmented_rhs(z, t, tg, P):
     N = z.shape[0]
     ws = start(P, N)
     out = np.empty(N)
-    stage(z, t, tg, P, ws, out, 0)
+    stage(z, t, tg, P, ws, out, np.int64(NO_JACOBIAN))
     return out, ws[WS_DU:WS_DU + N_CONTROLS].copy()
 
 
