@@ -16,6 +16,8 @@ Output conventions (in addition to io's CF metadata):
   achieved and target; ``hamiltonian_gradient(time, control)``: ∂H/∂u (≈ 0 at a solution).
 - ``residual, step, damping, seconds, rebuilt (iteration)``: the Newton record, entry 0 before
   the first iteration (see :class:`rotorstudy.shooting.ShootingResult`).
+- attribute ``threads``: numba threads of the segment kernels in this solve; its wall times
+  (``seconds``, ``seconds_per_iteration``) were measured with them.
 """
 from __future__ import annotations
 
@@ -137,6 +139,7 @@ def _attrs(prob, solver, res, maneuver_name, start_label, hu):
         seconds_full_iteration=float(res.seconds_full_iteration),
         seconds_reuse_iteration=float(res.seconds_reuse_iteration),
         calls_per_iteration=float(res.calls_per_iteration), call_ratio=float(res.call_ratio),
+        threads=int(solver.threads),
         nfev=int(res.nfev), njev=int(res.njev), jacobian=res.jacobian,
         reduced=prob.reduced_mode, tolerance=float(solver.tol),
         max_jump=float(res.max_jump), max_boundary=float(res.max_boundary),

@@ -455,8 +455,12 @@ def test_cost_figure_bars_ours_beside_the_paper(name, ours, paper):
 
 
 def test_iteration_time_names_the_time_of_m1():
-    fig = catalogue.build("fig19_iteration_time", per_model("bobup"))
-    assert "M1 = 0.08 s/iteration" in _ours(fig)
+    data = per_model("bobup")
+    fig = catalogue.build("fig19_iteration_time", data)
+    assert "M1 = 0.08 s/iteration" in _ours(fig) and "thread" not in _ours(fig)  # not recorded
+    for ds in data:
+        ds.attrs["threads"] = 1
+    assert "M1 = 0.08 s/iteration (1 thread)" in _ours(catalogue.build("fig19_iteration_time", data))
 
 
 # --------------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ from test_figures import make_solution, per_model
 
 def test_iteration_cost_table(tmp_path):
     data = per_model("bobup", bad="M4")
+    data[0].attrs["threads"] = 2                # the others: not recorded (older files)
     csv, md = tmp_path / "t" / "iteration_cost.csv", tmp_path / "t" / "iteration_cost.md"
     df = cost.write_iteration_cost_table(data, csv, md)
     back = pd.read_csv(csv)
@@ -31,6 +32,8 @@ def test_iteration_cost_table(tmp_path):
     assert "| M2 | bobup NS50-NI6, impulsive start | 0.36 | 4.5 | 4.5 | 1796 | 1796 | 8 | yes |" \
         in text
     assert "**no** (diverged)" in text
+    assert "| M1 | bobup NS50-NI6, impulsive start, 2 threads | " in text
+    assert list(back["threads"]) == [2, -1, -1, -1]
     assert len(df) == 4
     assert sorted(p.name for p in csv.parent.iterdir()) == ["iteration_cost.csv",
                                                             "iteration_cost.md"]
@@ -57,12 +60,16 @@ def test_start_ns_table_gives_the_smallest_converged_ns_per_start(tmp_path):
     datasets = [make_solution("M4", "bobup", ns=ns, ni=6, converged=ok, start=start,
                               reason="converged" if ok else "too many iterations")
                 for ns, start, ok in runs]
+    datasets[0].attrs["threads"] = 1                    # the others: not recorded (older files)
     df = convergence.write_start_ns_table(datasets[::-1], tmp_path / "t.csv", tmp_path / "t.md")
     assert len(df) == 5
     md = (tmp_path / "t.md").read_text()
     assert "| impulsive | 75 | 60, 75, 100 |" in md
     assert "| warm:M2-NS1500-NI6 | 60 | 60, 100 |" in md
     assert "NS1500" in md and "Paper:" in md
+    assert "| 60 | impulsive | too many iterations | 8 | – | 0.0 | 1 |  |" in md
+    assert "| 75 | impulsive | converged | 8 | 12.5000 | 0.0 | ? |  |" in md
+    assert sorted(df["threads"]) == [-1, -1, -1, -1, 1]
     assert pd.read_csv(tmp_path / "t.csv")["converged"].tolist() == [0, 1, 1, 1, 1]
     with pytest.raises(ValueError, match="no solution files"):
         convergence.write_start_ns_table([], tmp_path / "u.csv", tmp_path / "u.md")

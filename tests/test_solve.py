@@ -72,6 +72,19 @@ def test_dataset_contract(bobup_m1, tmp_path):
     assert back.attrs["converged"] == 1
 
 
+def test_the_solution_records_its_threads(hover_lin):
+    """The wall times of a solution depend on its numba threads: the file says how many."""
+    import numba
+    before = numba.get_num_threads()
+    try:
+        ds = solve.run(CI, "bobup", "M1", 20, 2, hover_lin, threads=1)
+        assert ds.attrs["threads"] == 1 and numba.get_num_threads() == 1
+        if numba.config.NUMBA_NUM_THREADS >= 2:
+            assert solve.run(CI, "bobup", "M1", 20, 2, hover_lin, threads=2).attrs["threads"] == 2
+    finally:
+        numba.set_num_threads(before)
+
+
 def test_failures_still_make_flagged_datasets(hover_lin, tmp_path):
     ds = solve.run(cfg_with(max_iterations=1), "bobup", "M1", 40, 4, hover_lin)
     assert ds.attrs["converged"] == 0 and ds.attrs["reason"] == "too many iterations"

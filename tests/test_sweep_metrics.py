@@ -17,7 +17,7 @@ REDUCED_UNITS = ["m s-1"] * 3 + ["rad s-1"] * 3 + ["rad"] * 3 + ["m"] * 3
 
 
 def solution(model="M4", value=15.0, du=None, dx=None, dh=0.0, converged=True, seconds=1.0,
-             cost=100.0, mtype="bobup"):
+             cost=100.0, mtype="bobup", threads=1):
     """A synthetic solution file: trim-free, controls ``du`` (4 columns, rad), attitudes ``dx``
     (phi, theta, psi, rad), tracked ``h`` (target 15 sin, achieved target + ``dh``)."""
     u = np.zeros((K, 4)) if du is None else np.asarray(du, float)
@@ -42,7 +42,8 @@ def solution(model="M4", value=15.0, du=None, dx=None, dh=0.0, converged=True, s
     ds.attrs.update(model=model, maneuver="bobup", maneuver_type=mtype, converged=int(converged),
                     reason="converged" if converged else "diverged", iterations=3, cost=cost,
                     seconds_per_iteration=seconds / 3, start="impulsive", sweep="hop",
-                    sweep_parameter="amplitude", sweep_value=float(value), sweep_value_unit="m")
+                    sweep_parameter="amplitude", sweep_value=float(value), sweep_value_unit="m",
+                    threads=threads)
     return ds
 
 
@@ -97,7 +98,7 @@ def _m1(value, rms_deg, **kw):
 
 def test_sweep_file_verdicts_and_tables(tmp_path):
     datasets = [_m1(5, 0.1, seconds=0.2), _m1(15, 0.4), _m1(30, 0.9, cost=90.0),
-                solution("M4", 5, seconds=8.0), solution("M4", 15), solution("M4", 30)]
+                solution("M4", 5, seconds=8.0, threads=2), solution("M4", 15), solution("M4", 30)]
     ds = sweep_metrics.sweep_dataset(datasets[::-1], SWEEP)        # any order
     assert dict(ds.sizes) == {"model": 2, "value": 3, "control": 4, "attitude": 3, "tracked": 1}
     np.testing.assert_allclose(ds["control_rms_max"].sel(model="M1"), [0.1, 0.4, 0.9], rtol=1e-9)
@@ -106,6 +107,7 @@ def test_sweep_file_verdicts_and_tables(tmp_path):
         "control RMS 0.9 deg > 0.5 deg"
     assert float(ds["cost_difference"].sel(model="M1", value=30)) == pytest.approx(-0.1)
     assert float(ds["seconds"].sel(model="M4", value=5)) == pytest.approx(8.0)
+    assert ds["threads"].sel(model="M4").values.tolist() == [2, 1, 1]     # the wall times' threads
     assert within_up_to(ds) == {"M1": (15.0, "30: control RMS 0.9 deg > 0.5 deg"),
                                 "M4": (30.0, None)}
     path = io.write_dataset(ds, tmp_path / "hop.nc", config=SWEEP)   # CF metadata complete
@@ -115,6 +117,7 @@ def test_sweep_file_verdicts_and_tables(tmp_path):
     assert len(df) == 6 and list(df["within_tolerance"]) == [1, 1, 1, 1, 0, 1]
     md = (tmp_path / "t.md").read_text()
     assert "| 30 | M1 | converged |" in md and "control RMS 0.9 deg > 0.5 deg" in md
+    assert "on 1/2 numba thread(s)" in md
     summary = sweep_report.write_summary_table([back], tmp_path / "s.csv", tmp_path / "s.md")
     assert list(summary["within_up_to"]) == [15.0, 30.0]
     assert "| hop (bobup) | amplitude | M1 | 15 m |" in (tmp_path / "s.md").read_text()

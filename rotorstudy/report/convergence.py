@@ -126,7 +126,8 @@ def start_ns_rows(datasets):
     -------
     pandas.DataFrame
         Columns ``maneuver, model, ns, ni, start, converged, reason, iterations, cost, seconds``
-        (total solve time [s]) and ``jacobian`` (the blocks used); ``cost`` is NaN where the
+        (total solve time [s]), ``threads`` (numba threads it ran with; -1 for a file written
+        before they were recorded) and ``jacobian`` (the blocks used); ``cost`` is NaN where the
         solve did not converge.
     """
     rows = []
@@ -139,6 +140,7 @@ def start_ns_rows(datasets):
                      "iterations": int(a["iterations"]),
                      "cost": float(a["cost"]) if a["converged"] else np.nan,
                      "seconds": float(np.nansum(seconds)),
+                     "threads": int(a.get("threads", -1)),
                      "jacobian": str(a.get("jacobian", ""))})
     if not rows:
         raise ValueError("start_ns_study: no solution files given")
@@ -157,12 +159,12 @@ def _start_ns_markdown(df):
         ok = grp[grp["converged"] == 1]["ns"]
         lines.append(f"| {start} | {int(ok.min()) if len(ok) else 'none'} | "
                      + ", ".join(str(v) for v in grp["ns"]) + " |")
-    lines += ["", "| NS | start | result | iterations | J | solve time [s] | blocks |",
-              "|---|---|---|---|---|---|---|"]
+    lines += ["", "| NS | start | result | iterations | J | solve time [s] | threads | blocks |",
+              "|---|---|---|---|---|---|---|---|"]
     for r in df.itertuples():
         cost = f"{r.cost:.4f}" if r.converged else "–"
         lines.append(f"| {r.ns} | {r.start} | {r.reason} | {r.iterations} | {cost} | "
-                     f"{r.seconds:.1f} | {r.jacobian} |")
+                     f"{r.seconds:.1f} | {r.threads if r.threads > 0 else '?'} | {r.jacobian} |")
     return "\n".join(lines) + "\n"
 
 

@@ -60,6 +60,7 @@ def _row(model, ds, m1_seconds, ref):
         "ns": attr(ds, "ns"),
         "ni": attr(ds, "ni"),
         "start": attr(ds, "start", ""),
+        "threads": int(attr(ds, "threads", -1)),        # -1: not recorded
         "seconds_per_iteration": spi,
         "relative_to_M1": (spi / m1_seconds if np.isfinite(m1_seconds) and m1_seconds > 0
                            else np.nan),
@@ -87,7 +88,8 @@ def iteration_cost(datasets, paper=None):
     Returns
     -------
     pandas.DataFrame
-        One row per model: ``model, maneuver, ns, ni, start, seconds_per_iteration`` [s],
+        One row per model: ``model, maneuver, ns, ni, start, threads`` (numba threads of the
+        solve; -1 if not recorded), ``seconds_per_iteration`` [s],
         ``relative_to_M1, calls_per_iteration, call_ratio, iterations, converged, reason,
         paper_seconds_per_iteration`` [s], ``paper_relative_to_M1, paper_call_ratio``.
     """
@@ -126,6 +128,8 @@ def iteration_cost_markdown(df):
     for row in df.itertuples(index=False):
         conv = "yes" if row.converged else f"**no** ({row.reason or 'reason not recorded'})"
         cond = f"{row.maneuver} NS{row.ns}-NI{row.ni}, {start_label(row.start)}"
+        if row.threads > 0:
+            cond += f", {row.threads} thread{'s' if row.threads > 1 else ''}"
         lines.append("| " + " | ".join([
             row.model, cond, _g(row.seconds_per_iteration), _g(row.relative_to_M1),
             _g(row.paper_relative_to_M1), _g(row.call_ratio, "{:.0f}"),
@@ -238,6 +242,9 @@ def iteration_time(datasets, heading, paper=None):
     if "M1" in set(df["model"]):
         note = f"M1 = {_g(df.loc[df['model'] == 'M1', 'seconds_per_iteration'].iloc[0])} " \
                "s/iteration"
+        threads = sorted({int(t) for t in df["threads"] if t > 0})
+        if threads:
+            note += f" ({'/'.join(map(str, threads))} thread{'s' if threads != [1] else ''})"
     return cost_bars(df, heading, "relative_to_M1", "paper_relative_to_M1",
                      "time per iteration / time of M1 [-]", datasets, note,
                      f"{PAPER_COST_GRID}, M1 = 45 s (2008 PC)")

@@ -6,7 +6,8 @@ dimensions (model, value):
 
 - per solve: ``converged``, ``reason``, ``start``, ``iterations``, the cost ``J`` [s] and its
   relative difference to the reference's, ``seconds`` (the solve's wall time, the sum over its
-  Newton iterations after JIT warm-up, without process start-up) [s];
+  Newton iterations after JIT warm-up, without process start-up) [s] and the numba
+  ``threads`` it ran on;
 - against the reference model at the same point (M4 unless the sweep says otherwise), the RMS
   over the horizon (trapezoidal, :func:`rms_and_peak`) and the peak of the difference of each
   control [deg] (``control_rms``, ``control_peak``), of the tracked outputs
@@ -186,7 +187,7 @@ def _arrays(found, sweep, names):
     arr = {f"{k}_{s}": np.full((len(models), nv, n), np.nan)
            for k, n in sizes.items() for s in ("rms", "peak")}
     scalars = ("converged", "reference_converged", "iterations", "cost", "cost_difference",
-               "seconds", "seconds_per_iteration")
+               "seconds", "seconds_per_iteration", "threads")
     arr.update({k: np.full((len(models), nv), np.nan) for k in scalars})
     text = {k: np.empty((len(models), nv), dtype=object) for k in ("reason", "start")}
     for (model, j), ds in found.items():
@@ -203,6 +204,7 @@ def _arrays(found, sweep, names):
         arr["seconds"][i, j] = float(np.nansum(ds["seconds"].values)) if "seconds" in ds \
             else np.nan
         arr["seconds_per_iteration"][i, j] = a["seconds_per_iteration"]
+        arr["threads"][i, j] = float(attr(ds, "threads", np.nan))   # NaN: not recorded
         text["reason"][i, j] = str(attr(ds, "reason", "not recorded"))
         text["start"][i, j] = str(attr(ds, "start", "not recorded"))
     return arr, text
@@ -266,6 +268,8 @@ def _variables(arr, text, verdicts):
                         "iterations after JIT warm-up (no process start-up)"),
         "seconds_per_iteration": _var(mv, arr["seconds_per_iteration"], "s",
                                       "wall time per Newton iteration"),
+        "threads": _var(mv, arr["threads"], "1", "numba threads of the solve (its wall times "
+                        "were measured with them; NaN: not recorded)"),
         "control_rms_max": _var(mv, arr["control_rms_max"], "deg", "largest over the controls "
                                 f"of the RMS difference to {ref}"),
         "within_tolerance": _var(mv, np.array([[v[0] for v in row] for row in verdicts],

@@ -56,10 +56,14 @@ def _sweep_markdown(ds, df):
     tol = f"{a['tolerance_control_rms_deg']:g} deg RMS of every control"
     if "tolerance_tracked_rms" in a:
         tol += f" and {a['tolerance_tracked_rms']:g} {unit} RMS of {output}"
+    threads = sorted({int(t) for t in np.ravel(ds["threads"].values) if np.isfinite(t)}) \
+        if "threads" in ds else []
+    on = f"on {'/'.join(map(str, threads))} numba thread(s)" if threads else \
+        "threads not recorded"
     lines = [f"# Sweep {a['sweep']}: {a['maneuver']} over {a['parameter']} "
              f"[{a['value_unit']}], NS{a['ns']}-NI{a['ni']}", "",
              f"Differences to {a['reference']} at the same point; tolerance: {tol}. Seconds: "
-             "the solve's Newton iterations after JIT warm-up (wall time of this run: noisy "
+             f"the solve's Newton iterations after JIT warm-up, {on} (wall time of this run: noisy "
              "when other work shares the machine).", "",
              f"| value | model | result | start | iterations | J | ΔJ/J_ref | seconds | "
              f"control RMS max [deg] | control peak max [deg] | {output} RMS diff [{unit}] | "

@@ -122,9 +122,12 @@ class MultipleShooting:
                                    damping_initial=float(damping_initial),
                                    damping_min=float(damping_min), fallback=fallback)
         self.tol = float(tol)
+        import numba  # only for the thread count: numba is loaded with the kernels anyway
         if threads is not None:
-            import numba  # only to set the thread count: numba is loaded with the kernels anyway
             numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+        #: numba threads of the segment kernels (recorded in the solution: its wall times
+        #: depend on it)
+        self.threads = int(numba.get_num_threads())
         self._grid(int(ns), int(ni))
         self.system = BlockSystem(self.ns, self.n, self.N, problem.initial_jacobian(),
                                   permc_spec)
