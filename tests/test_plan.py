@@ -10,7 +10,7 @@ import yaml
 
 from rotorstudy.config import (
     SOLUTION_PATH, START_STUDY_PATH, START_TAG_PATTERN, Start, planned_start, solution_paths,
-    solve_inputs, start_study_runs, validate_config,
+    solve_inputs, start_study_runs, validate_config, warm_sources,
 )
 from rotorstudy.errors import ConfigError
 
@@ -127,3 +127,22 @@ def test_planned_warm_sources_are_planned_solution_files():
     for run in start_study_runs(cfg, "start_study") + start_study_runs(cfg, "start_ns_study"):
         start = Start.parse(run["start"], run["maneuver"])
         assert not start.is_warm or start.source_path in planned
+
+
+def test_warm_sources_of_the_committed_configurations():
+    """The files the planned solves start from, spelled out from config/config.yaml's runs:
+    M3 bob-up and turn from M1, M4 from M2 (all three manoeuvres), the M3 slalom grid and NS
+    study from M4, the start studies from M1 and M2 (rule solve runs these first)."""
+    full = validate_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
+                           base_dir=ROOT)
+    assert warm_sources(full) == {
+        f"results/solutions/{path}.nc" for path in (
+            "bobup/M1-NS1500-NI6", "turn/M1-NS1500-NI6", "bobup/M2-NS1500-NI6",
+            "slalom/M2-NS1500-NI6", "turn/M2-NS1500-NI6", "slalom/M4-NS1500-NI6")}
+    ci = validate_config(copy.deepcopy(CI), base_dir=ROOT)
+    assert "results/solutions/slalom/M4-NS200-NI4.nc" in warm_sources(ci)
+    impulsive = copy.deepcopy(ci)
+    impulsive["solve"] = {k: v for k, v in ci["solve"].items()
+                          if k not in ("start_study", "start_ns_study", "ns_solution_study")}
+    impulsive["solve"]["grids"] = [dict(g, start="impulsive") for g in ci["solve"]["grids"]]
+    assert warm_sources(validate_config(impulsive, base_dir=ROOT)) == set()

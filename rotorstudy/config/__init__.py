@@ -29,6 +29,7 @@ from rotorstudy.config.plan import (
     TRIM_PATH, Start, maneuver_config, maneuver_flight, planned_start, solution_paths,
     solution_run,
     solve_inputs, solve_runs, solve_start, solve_wildcards, start_runs, start_study_runs, start_tag,
+    warm_sources,
 )
 from rotorstudy.config.reader import read_yaml
 from rotorstudy.config.references import (
@@ -57,7 +58,7 @@ __all__ = [
     "maneuver_flight", "planned_start", "read_yaml", "reference_file_problems", "solution_paths",
     "solution_run", "solve_input_slices", "solve_inputs", "solve_runs", "solve_slice",
     "solve_start", "solve_wildcards", "start_runs", "start_study_runs", "start_study_slice",
-    "start_tag", "trim_slice", "validate_aircraft", "validate_config",
+    "start_tag", "trim_slice", "validate_aircraft", "validate_config", "warm_sources",
     # the model-selection sweeps
     "PARAMETERS", "SWEEP_FIGURES", "SWEEP_PATH", "SWEEP_POINT_BENCHMARK", "SWEEP_POINT_LOG",
     "SWEEP_POINT_PATH", "SWEEP_SUMMARY_TABLE", "SWEEP_TABLE", "VALUE_TAG_PATTERN", "SweepStart",

@@ -27,6 +27,7 @@ __all__ = [
     "maneuver_flight", "planned_start", "solution_paths", "solution_run", "solve_inputs",
     "solve_runs",
     "solve_start", "solve_wildcards", "start_runs", "start_study_runs", "start_tag",
+    "warm_sources",
 ]
 
 # ---------------------------------------------------------------------------------- templates
@@ -233,6 +234,21 @@ def start_runs(cfg):
                 seen.add(run["path"])
                 out.append(run)
     return out
+
+
+def warm_sources(cfg):
+    """The solution files some planned solve starts from (grids, run studies, start studies).
+
+    Returns
+    -------
+    set of str
+        Paths of the form :data:`SOLUTION_PATH` (what the ``warm`` input of those solves is).
+    """
+    wanted = [(r["maneuver"], r["model"], r["ns"], r["ni"], None) for r in solve_runs(cfg)]
+    wanted += [(r["maneuver"], r["model"], r["ns"], r["ni"],
+                Start.parse(r["start"], r["maneuver"]).tag) for r in start_runs(cfg)]
+    return {inputs["warm"] for inputs in (solve_inputs(cfg, *run) for run in wanted)
+            if "warm" in inputs}
 
 
 def solution_paths(cfg, source, maneuver=None):

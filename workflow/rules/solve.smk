@@ -7,13 +7,42 @@
 from rotorstudy.config import (
     SOLUTION_PATH, SOLVE_BENCHMARK, SOLVE_LOG, START_STUDY_BENCHMARK, START_STUDY_LOG,
     START_STUDY_PATH, START_TAG_PATTERN, planned_start, solve_input_slices, solve_inputs,
-    solve_slice, solve_wildcards, start_runs, start_study_runs, start_study_slice,
+    solve_slice, solve_wildcards, start_runs, start_study_runs, start_study_slice, sweep_jobs,
+    warm_sources,
 )
 
 
 def solve_run_inputs(wildcards):
     """Trim and linear model of the manoeuvre's start flight, plus the warm-start solution."""
     return solve_inputs(config, wildcards.maneuver, wildcards.model, wildcards.ns, wildcards.ni)
+
+
+# Threads and order. Every solve takes one core, so two run side by side on 2 cores: with two
+# threads a solve keeps the second core busy only in its segment integrations (about 1.9x one
+# thread's speed there), not in its start-up, reading, sparse LU and writing; and a two-thread
+# job waits until both cores are free at once, which a stream of one-core jobs leaves only at
+# the end. A solution file records its threads: its wall times (Figs. 19-20) depend on them and
+# on the job beside it. Snakemake (without an ILP solver installed, its greedy scheduler) starts
+# the ready jobs of highest priority first: the solves other solves start from, then the longest
+# (M3, then M4), so that no long solve is left to run alone at the end. Measured on 2 cores, the
+# study without the map (after the kernels' compile time fell from 131 s to 95 s): 12 min 38 s
+# with two threads for the timed bob-up grids and one for the rest (those grids and what starts
+# from them waited to the end), 12 min 37 s with one for all ordered by model alone (the M3 turn
+# started late and ran alone for its last 3 min), 11 min 38 s so; 13 min 8 s before both
+# changes, two threads for every solve (README, "What it measures here").
+WARM_SOURCES = frozenset(warm_sources(config)) | {
+    job["source"] for job in sweep_jobs(config) if job["source"] is not None}
+LONGEST_FIRST = {"M3": 2, "M4": 1}
+
+
+def run_priority(path, model):
+    """Scheduling priority of the solve that writes ``path`` with ``model`` (higher first)."""
+    return 3 if path in WARM_SOURCES else LONGEST_FIRST.get(model, 0)
+
+
+def solve_priority(wildcards):
+    return run_priority(SOLUTION_PATH.format(maneuver=wildcards.maneuver, model=wildcards.model,
+                                             ns=wildcards.ns, ni=wildcards.ni), wildcards.model)
 
 
 def solve_run_start(wildcards):
@@ -40,7 +69,8 @@ rule solve:
         model=r"M[1-4]",
         ns=r"[0-9]+",
         ni=r"[0-9]+",
-    threads: 2
+    threads: 1
+    priority: solve_priority
     resources:
         # M2 at NS1500: blocks 1500 x 44 x 44 doubles (23 MB) and sparse LU factors (~60 MB)
         mem_mb=lambda wildcards: 1000 + int(wildcards.ns) // 2,
@@ -81,7 +111,8 @@ rule solve_start_study:
         ns=r"[0-9]+",
         ni=r"[0-9]+",
         start=START_TAG_PATTERN,
-    threads: 2
+    threads: 1
+    priority: lambda wildcards: LONGEST_FIRST.get(wildcards.model, 0)     # no solve starts from these
     resources:
         mem_mb=lambda wildcards: 1000 + int(wildcards.ns) // 2,
         runtime=60,

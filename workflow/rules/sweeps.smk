@@ -8,7 +8,6 @@ from rotorstudy.config import (
     sweep_point_input_slices, sweep_point_inputs, sweep_point_job, sweep_point_paths,
     sweep_point_slice,
 )
-from rotorstudy.states import LINEAR_MODELS
 
 
 def sweep_settings(wildcards):
@@ -36,9 +35,10 @@ rule solve_sweep_point:
         sweep=sweep_name_pattern(config),
         model=r"M[1-4]",
         value=VALUE_TAG_PATTERN,
-    # the linear models solve in a second or less, so two of their jobs share the 2 cores (a job
-    # is mostly start-up); the nonlinear models take both
-    threads: lambda wildcards: 1 if wildcards.model in LINEAR_MODELS else 2
+    # one core each, sources and then the longest first, as the solves (rule solve): the
+    # points' wall times are all measured alike, on one thread beside another job
+    threads: 1
+    priority: lambda wildcards: run_priority(SWEEP_POINT_PATH.format(**wildcards), wildcards.model)
     resources:
         mem_mb=lambda wildcards: 1000 + int(config["sweeps"][wildcards.sweep]["ns"]) // 2,
         runtime=30,
