@@ -460,7 +460,11 @@ def test_iteration_time_names_the_time_of_m1():
     assert "M1 = 0.08 s/iteration" in _ours(fig) and "thread" not in _ours(fig)  # not recorded
     for ds in data:
         ds.attrs["threads"] = 1
-    assert "M1 = 0.08 s/iteration (1 thread)" in _ours(catalogue.build("fig19_iteration_time", data))
+    fig = catalogue.build("fig19_iteration_time", data)
+    assert "M1 = 0.08 s/iteration (1 thread)" in _ours(fig)
+    # a subtitle too long for the figure puts the paper's part on a line of its own
+    assert "(1 thread)\npaper: bob-up NS1500-NI6" in _title(fig)
+    assert " | paper: bob-up" in _title(catalogue.build("fig19_iteration_time", per_model("bobup")))
 
 
 # --------------------------------------------------------------------------------------------

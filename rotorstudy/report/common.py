@@ -280,11 +280,17 @@ def new_figure(figsize, nrows=1, ncols=1, sharex=True, layout="constrained"):
     return fig, list(axes.ravel())
 
 
+#: the longest subtitle line that fits the narrowest figure (8 in, Figs. 19-20) at 11 pt: 97
+#: characters did, 104 were cut at both ends
+_SUBTITLE_CHARS = 98
+
+
 def add_title(fig, heading, datasets=(), extra="", paper=""):
     """Title ``heading`` with a subtitle of what the drawn solutions are, from their attributes.
 
     The subtitle reads ``ours: <manoeuvres>; <shared grid>; <extra>`` (:func:`grid_label`),
-    then ``| paper: <paper>`` if the paper's values are drawn too.
+    then ``| paper: <paper>`` if the paper's values are drawn too (on a line of its own when
+    the line would be too long for the figure).
     """
     maneuvers = sorted({str(attr(ds, "maneuver")) for ds in datasets
                         if attr(ds, "maneuver") is not None})
@@ -292,7 +298,8 @@ def add_title(fig, heading, datasets=(), extra="", paper=""):
             if b]
     sub = f"\nours: {'; '.join(bits)}" if bits else ""
     if paper:
-        sub += f"{' | ' if sub else chr(10)}paper: {paper}"
+        fits = sub and len(sub) - 1 + len(" | paper: ") + len(paper) <= _SUBTITLE_CHARS
+        sub += f"{' | ' if fits else chr(10)}paper: {paper}"
     fig.suptitle(f"{heading}{sub}", fontsize=11)
 
 
