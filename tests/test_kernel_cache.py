@@ -1,12 +1,17 @@
-"""numba's disk cache must not outlive a change of the kernels' parameter layout (issue 12, item 5)."""
+"""numba's disk cache: it must not outlive a change of the kernels' parameter layout (issue 12,
+item 5), and it holds one compiled signature per kernel of the stage chain (issue 15)."""
 import os
 import shutil
 import subprocess
 import sys
 
 import numba
+import pytest
 
-from rotorstudy import kernels
+from rotorstudy import kernels, solve
+from rotorstudy.config import load_config
+from rotorstudy.kernels import m3, segments, stage_linear, stage_nonlinear
+from rotorstudy.testing import synthetic_linear_dataset
 
 from conftest import ROOT
 
@@ -65,7 +70,6 @@ def test_a_layout_change_does_not_reuse_stale_machine_code(tmp_path):
     assert second == first
 
 
-
 def test_the_segment_kernels_compile_once():
     """One solve compiles the whole stage chain (linear and nonlinear: one dispatch) for exactly
     one signature per kernel. A constant argument (rk4(..., 0)) or prange's uint64 index would
@@ -73,12 +77,6 @@ def test_the_segment_kernels_compile_once():
     cache's first solve compiled for 131 s instead of 95 s). Read from numba's cache index of
     each kernel: what any process compiled from these sources (the folder is per source
     version), whether this one compiled the chain or loaded it."""
-    import pytest
-
-    from rotorstudy import solve
-    from rotorstudy.config import load_config
-    from rotorstudy.kernels import m3, segments, stage_linear, stage_nonlinear
-    from rotorstudy.testing import synthetic_linear_dataset
     if numba.config.DISABLE_JIT:
         pytest.skip("interpreted kernels: nothing is compiled")
     cfg = load_config(ROOT / "config" / "ci.yaml")
