@@ -102,6 +102,12 @@ def iteration_cost(datasets, paper=None):
                          for model, ds in chosen.items()])
 
 
+def _threads_text(threads):
+    """'1 thread', '2 threads', '1/2 threads': the recorded thread counts (> 0) of solutions."""
+    counts = sorted({int(t) for t in threads if t > 0})
+    return f"{'/'.join(map(str, counts))} thread{'s' if counts != [1] else ''}"
+
+
 def _g(value, fmt="{:.3g}"):
     value = number(value)
     return "" if not np.isfinite(value) else fmt.format(value)
@@ -129,7 +135,7 @@ def iteration_cost_markdown(df):
         conv = "yes" if row.converged else f"**no** ({row.reason or 'reason not recorded'})"
         cond = f"{row.maneuver} NS{row.ns}-NI{row.ni}, {start_label(row.start)}"
         if row.threads > 0:
-            cond += f", {row.threads} thread{'s' if row.threads > 1 else ''}"
+            cond += f", {_threads_text([row.threads])}"
         lines.append("| " + " | ".join([
             row.model, cond, _g(row.seconds_per_iteration), _g(row.relative_to_M1),
             _g(row.paper_relative_to_M1), _g(row.call_ratio, "{:.0f}"),
@@ -242,9 +248,8 @@ def iteration_time(datasets, heading, paper=None):
     if "M1" in set(df["model"]):
         note = f"M1 = {_g(df.loc[df['model'] == 'M1', 'seconds_per_iteration'].iloc[0])} " \
                "s/iteration"
-        threads = sorted({int(t) for t in df["threads"] if t > 0})
-        if threads:
-            note += f" ({'/'.join(map(str, threads))} thread{'s' if threads != [1] else ''})"
+        if (df["threads"] > 0).any():
+            note += f" ({_threads_text(df['threads'])})"
     return cost_bars(df, heading, "relative_to_M1", "paper_relative_to_M1",
                      "time per iteration / time of M1 [-]", datasets, note,
                      f"{PAPER_COST_GRID}, M1 = 45 s (2008 PC)")

@@ -24,12 +24,8 @@ def solve_run_inputs(wildcards):
 # the end. A solution file records its threads: its wall times (Figs. 19-20) depend on them and
 # on the job beside it. Snakemake (without an ILP solver installed, its greedy scheduler) starts
 # the ready jobs of highest priority first: the solves other solves start from, then the longest
-# (M3, then M4), so that no long solve is left to run alone at the end. Measured on 2 cores, the
-# study without the map (after the kernels' compile time fell from 131 s to 95 s): 12 min 38 s
-# with two threads for the timed bob-up grids and one for the rest (those grids and what starts
-# from them waited to the end), 12 min 37 s with one for all ordered by model alone (the M3 turn
-# started late and ran alone for its last 3 min), 11 min 38 s so; 13 min 8 s before both
-# changes, two threads for every solve (README, "What it measures here").
+# (M3, then M4), so that no long solve is left to run alone at the end. The README ("What it
+# measures here") has the study's times with this order and with the alternatives tried.
 WARM_SOURCES = frozenset(warm_sources(config)) | {
     job["source"] for job in sweep_jobs(config) if job["source"] is not None}
 LONGEST_FIRST = {"M3": 2, "M4": 1}
