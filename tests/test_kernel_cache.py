@@ -10,7 +10,7 @@ import pytest
 
 from rotorstudy import kernels, solve
 from rotorstudy.config import load_config
-from rotorstudy.kernels import m3, segments, stage_linear, stage_nonlinear
+from rotorstudy.kernels import m3, models, segments, stage_linear, stage_nonlinear
 from rotorstudy.testing import synthetic_linear_dataset
 
 from conftest import ROOT
@@ -74,18 +74,29 @@ def test_the_segment_kernels_compile_once():
     """One solve compiles the whole stage chain (linear and nonlinear: one dispatch) for exactly
     one signature per kernel. A constant argument (rk4(..., 0)) or prange's uint64 index would
     add a second copy of the chain, model and rotor included (before they were removed, a cold
-    cache's first solve compiled for 131 s instead of 95 s). Read from numba's cache index of
-    each kernel: what any process compiled from these sources (the folder is per source
-    version), whether this one compiled the chain or loaded it."""
+    cache's first solve compiled for 131 s instead of 95 s). The thin levels of the chain are
+    inlined into their callers and so never compiled on their own: a level compiled on its own
+    optimises and generates the machine code of everything below it once more (with them, and
+    as levels, 97 s; inlined, 84 s). Read from numba's cache index of each kernel: what any process
+    compiled from these sources (the folder is per source version), whether this one compiled
+    the chain or loaded it."""
     if numba.config.DISABLE_JIT:
         pytest.skip("interpreted kernels: nothing is compiled")
     cfg = load_config(ROOT / "config" / "ci.yaml")
     solve.run(cfg, "bobup", "M1", 8, 2, synthetic_linear_dataset(speed=0.0, flight="hover"))
-    kernels = dict(rk4=segments.rk4, segment=segments._segment, stage=segments.stage,
-                   product=segments.product, linear=stage_linear.stage,
+
+    def signatures(dispatcher):
+        return [str(key[0]) for key in dispatcher._cache._cache_file._load_index()]
+
+    kernels = dict(segments=segments.segments, rk4=segments.rk4, linear=stage_linear.stage,
                    nonlinear=stage_nonlinear.stage, m3_ift=m3._m3_ift)
     for name, dispatcher in kernels.items():
-        signatures = [str(key[0]) for key in dispatcher._cache._cache_file._load_index()]
-        assert len(signatures) == 1, f"{name} compiled {len(signatures)} times: {signatures}"
-        assert "Literal" not in signatures[0] and "uint64" not in signatures[0], \
-            (name, signatures[0])
+        sigs = signatures(dispatcher)
+        assert len(sigs) == 1, f"{name} compiled {len(sigs)} times: {sigs}"
+        assert "Literal" not in sigs[0] and "uint64" not in sigs[0], (name, sigs[0])
+    # nothing calls these from Python (m3_fu_ws, inlined too, is called by a test)
+    inlined = dict(segment=segments._segment, start=segments.start, stage=segments.stage,
+                   product=segments.product, fu=models.nonlinear_fu,
+                   jacobians=models.nonlinear_jacobians)
+    for name, dispatcher in inlined.items():
+        assert signatures(dispatcher) == [], f"{name} was compiled on its own"

@@ -11,7 +11,7 @@ either way it vanishes in trim. M1 follows the same switch (rotorstudy.linear.li
 """
 import numpy as np
 
-from .jit import njit
+from .jit import jit, njit
 from .airframe import empennage, fuselage, fuselage_downwash, tail_rotor
 from .inflow import inflow_rates
 from .m4 import N3, N4, _KINEMATIC_ONLY, _kinematic_column, solve_or_nan
@@ -352,7 +352,7 @@ def _m3_ift(x, u, P, n_az, rotor, Jr, with_states):
     return f, Bz - Br @ solve_or_nan(Rr, Rz)
 
 
-@njit
+@jit(inline='always')   # a thin level: see rotorstudy.kernels.segments
 def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
     """M3 derivative (12,) and exact Jacobians f_x (12, 12), f_u (12, 4).
 
@@ -371,7 +371,7 @@ def m3_jacobians_ws(x, u, P, n_az, rotor, Jr):
             _kinematic_column(x, j, fx)
     return f, fx, np.ascontiguousarray(D[:, N3:N3 + 4])
 
-@njit
+@jit(inline='always')   # a thin level: see rotorstudy.kernels.segments
 def m3_fu_ws(x, u, P, n_az, rotor, Jr):
     """M3 control Jacobian f_u (12, 4) alone: f_u = B_u - B_r R_r^-1 R_u (see m3_jacobians).
 

@@ -4,7 +4,7 @@ M4 is :mod:`rotorstudy.kernels.m4`, M3 :mod:`rotorstudy.kernels.m3`; this module
 their entry points (one import for the rest of the package) and dispatches f, f_x, f_u by the
 kernels' model code.
 """
-from .jit import njit
+from .jit import jit
 from .m3 import (  # noqa: F401 (re-exported)
     NOISE_FLOOR, m3_fu_ws, m3_jacobians, m3_jacobians_ws, m3_rhs, m3_rotor_state, rotor_residual,
 )
@@ -19,7 +19,7 @@ from .m4 import (  # noqa: F401 (re-exported)
 ROTOR_WS = 42
 
 
-@njit
+@jit(inline='always')   # a thin level: see rotorstudy.kernels.segments
 def nonlinear_jacobians(X, U, t, Pac, model, n_az, rotor):
     """f, f_x, f_u of M4 (``model`` 4) or M3 (3) at (X, U, t).
 
@@ -31,7 +31,7 @@ def nonlinear_jacobians(X, U, t, Pac, model, n_az, rotor):
     return m3_jacobians_ws(X, U, Pac, n_az, rotor[:6], rotor[6:ROTOR_WS].reshape((6, 6)))
 
 
-@njit
+@jit(inline='always')   # a thin level: see rotorstudy.kernels.segments
 def nonlinear_fu(X, U, t, Pac, model, n_az, rotor):
     """f_u alone of M4 or M3 at (X, U, t); see :func:`nonlinear_jacobians`."""
     if model == 4:

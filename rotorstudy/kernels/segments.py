@@ -24,6 +24,20 @@ every stage. The variational equation Phi' = (dz'/dz) Phi is integrated with the
 map itself. :func:`segments` runs every segment at once in parallel (``prange``); each writes
 only its own rows of the outputs, so results are bit-identical from run to run and for any
 number of threads.
+
+Compile time: numba makes a library of every kernel it compiles on its own, and optimises it
+and generates its machine code again with everything it calls linked in, so each level of the
+call chain repeats that work for the whole chain below it. The thin levels (the dispatch of
+:func:`start`, :func:`stage`, :func:`product`; :func:`_segment`; the model dispatch of
+:mod:`rotorstudy.kernels.models` and M3's f_u and Jacobian entry points) are therefore inlined
+into their callers (``inline='always'``: numba IR), and are not levels of their own. Measured
+on a cold cache, the first solve (which compiles the whole chain) took 97 s with them as levels
+and 84 s inlined; the run time is unchanged (tests/test_kernel_cache.py checks they stay
+inlined). ``prange`` stays although its gufunc is one more level (15 s): with a plain loop
+over the segments instead, run on Python threads, the first solve compiled in 64 s but M1's
+segment integrations ran 10 % (variational) to 35 % (end states) slower on one thread. The
+likely reason: numba compiles the gufunc with non-aliasing arguments, which a plain kernel
+cannot ask for.
 """
 import numpy as np
 from numba import prange
@@ -44,7 +58,7 @@ NO_JACOBIAN, GAUSS_NEWTON, EXACT, SEGMENT_HESSIAN = 0, 1, 2, 3
 # values, which numba types as int64 (tests/test_kernel_cache.py: one signature per kernel).
 
 
-@njit
+@jit(inline='always')
 def start(P, N):
     """A segment's workspace with the warm starts of the problem's stage (linear models: code
     1, 2; nonlinear: 3, 4)."""
@@ -53,7 +67,7 @@ def start(P, N):
     return stage_nonlinear.start(P, N)
 
 
-@njit
+@jit(inline='always')
 def stage(z, t, tg, P, ws, out, mode):
     """z' of the problem's stage into out (and dU into ws[WS_DU:WS_DU + 4])."""
     if P[P_MODEL] <= 2.0:
@@ -62,7 +76,7 @@ def stage(z, t, tg, P, ws, out, mode):
         stage_nonlinear.stage(z, t, tg, P, ws, out, mode)
 
 
-@njit
+@jit(inline='always')
 def product(z, P, ws, Phi, K, mode):
     """K = (dz'/dz) Phi of the problem's stage, after stage() at the same z."""
     if P[P_MODEL] <= 2.0:
@@ -153,7 +167,7 @@ def rk4(z, first_step, ni, P, tgt, ws, dus, Phi, mode):
     return True
 
 
-@njit
+@jit(inline='always')
 def _segment(task, j, Z, P, tgt, steps, base, ends, G, traj, ctrl, mode):
     N = Z.shape[1]
     ni = int(P[P_NI])
