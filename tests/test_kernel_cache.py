@@ -76,10 +76,10 @@ def test_the_segment_kernels_compile_once():
     add a second copy of the chain, model and rotor included (before they were removed, a cold
     cache's first solve compiled for 131 s instead of 95 s). The thin levels of the chain are
     inlined into their callers and so never compiled on their own: a level compiled on its own
-    optimises and generates the machine code of everything below it once more (with them, and
-    as levels, 97 s; inlined, 84 s). Read from numba's cache index of each kernel: what any process
-    compiled from these sources (the folder is per source version), whether this one compiled
-    the chain or loaded it."""
+    optimises and generates the machine code of everything below it once more (with them as
+    levels, 97 s; inlined, 84 s). Read from numba's cache index of each kernel: what any
+    process compiled from these sources (the folder is per source version), whether this one
+    compiled the chain or loaded it."""
     if numba.config.DISABLE_JIT:
         pytest.skip("interpreted kernels: nothing is compiled")
     cfg = load_config(ROOT / "config" / "ci.yaml")
