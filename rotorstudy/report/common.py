@@ -123,6 +123,12 @@ def number(value):
         return np.nan
 
 
+def recorded_threads(values):
+    """The distinct thread counts among ``values``, sorted; those not recorded (-1, NaN) left
+    out."""
+    return sorted({int(v) for v in np.ravel(values) if v > 0})
+
+
 def model_of(ds):
     """The solution's model (``M1``..``M4``), ``?`` (logged) if the file does not say."""
     model = attr(ds, "model")

@@ -25,6 +25,7 @@ from .common import (
     no_data,
     ns_ni,
     number,
+    recorded_threads,
     solution_label,
     start_label,
     write_text,
@@ -104,7 +105,7 @@ def iteration_cost(datasets, paper=None):
 
 def _threads_text(threads):
     """'1 thread', '2 threads', '1/2 threads': the recorded thread counts (> 0) of solutions."""
-    counts = sorted({int(t) for t in threads if t > 0})
+    counts = recorded_threads(threads)
     return f"{'/'.join(map(str, counts))} thread{'s' if counts != [1] else ''}"
 
 

@@ -21,7 +21,7 @@ from matplotlib.patches import Patch, Rectangle
 from matplotlib.transforms import blended_transform_factory
 
 from ..states import MODELS
-from .common import MODEL_COLORS, add_legend, new_figure, write_text
+from .common import MODEL_COLORS, add_legend, new_figure, recorded_threads, write_text
 from .series import axis_label
 from .sweep_metrics import sweep_rows, within_up_to
 
@@ -56,8 +56,7 @@ def _sweep_markdown(ds, df):
     tol = f"{a['tolerance_control_rms_deg']:g} deg RMS of every control"
     if "tolerance_tracked_rms" in a:
         tol += f" and {a['tolerance_tracked_rms']:g} {unit} RMS of {output}"
-    threads = sorted({int(t) for t in np.ravel(ds["threads"].values) if np.isfinite(t)}) \
-        if "threads" in ds else []
+    threads = recorded_threads(ds["threads"].values) if "threads" in ds else []
     on = f"on {'/'.join(map(str, threads))} numba thread(s)" if threads else \
         "threads not recorded"
     lines = [f"# Sweep {a['sweep']}: {a['maneuver']} over {a['parameter']} "
