@@ -9,7 +9,8 @@ The BNDSCO procedure of the paper (§III) with a modern Newton method:
 - Residual ``F = [r_a(Z_0); F_0; ...; F_{NS-1}; r_b(Z_NS)]`` with the jumps
   ``F_j = z(t_{j+1}; t_j, Z_j) - Z_{j+1}`` and the separated boundary conditions of
   :class:`rotorstudy.ocp.TrackingProblem` (initial rows first, terminal rows last).
-- Jacobian: :mod:`rotorstudy.shooting.system` (sparse, almost block diagonal, SuperLU).
+- Jacobian: :mod:`rotorstudy.shooting.system` (almost block diagonal; factored block by block
+  from both ends, or by SuperLU).
 - Blocks ``G_j = ∂z(t_{j+1})/∂Z_j`` either from the variational equations integrated with the
   same RK4 stages (``jacobian="exact"``; for the nonlinear models with the model's second
   derivatives by differences of exact first derivatives), or from the same variational
@@ -43,7 +44,7 @@ from rotorstudy.kernels import layout
 from rotorstudy.shooting.kernels import SegmentKernels
 from rotorstudy.shooting.newton import DampedNewton
 from rotorstudy.shooting.result import CONVERGED, STATUS, ShootingResult
-from rotorstudy.shooting.system import BlockSystem
+from rotorstudy.shooting.system import LINEAR_SOLVERS, BlockSystem
 
 log = logging.getLogger(__name__)
 
@@ -87,7 +88,11 @@ class MultipleShooting:
         numba threads for the segment kernels (default: numba's default).
     permc_spec : str, optional
         SuperLU column ordering (default ``"NATURAL"``: with the almost-block-diagonal row order
-        this keeps all fill inside the band).
+        this keeps all fill inside the band; ``linear_solver="superlu"`` only).
+    linear_solver : {'abd', 'superlu'}, optional
+        The factorisation of the shooting matrix (:mod:`rotorstudy.shooting.system`): block by
+        block on its structure (default) or by SuperLU; the same elimination with partial
+        pivoting in another order.
     fallback : {None, 'exact', 'segment_hessian', 'fd'}, optional
         With ``jacobian="gauss_newton"``: the blocks to continue with when Gauss-Newton stalls
         (:class:`rotorstudy.shooting.newton.BlockSwitch`). The result's ``jacobian`` then reads
@@ -96,7 +101,7 @@ class MultipleShooting:
 
     def __init__(self, problem, ns, ni, jacobian="exact", tol=1e-8, max_iterations=30, reuse=0,
                  broyden=False, damping_initial=1.0, damping_min=1e-4, threads=None,
-                 permc_spec="NATURAL", fallback=None):
+                 permc_spec="NATURAL", fallback=None, linear_solver="abd"):
         if int(ns) < 1 or int(ni) < 1:
             raise ValueError(f"ns and ni must be >= 1, got {ns}, {ni}")
         if jacobian not in JACOBIANS:
@@ -109,6 +114,8 @@ class MultipleShooting:
             raise ValueError("broyden updates need reuse >= 1")
         if fallback not in FALLBACKS:
             raise ValueError(f"fallback: got {fallback!r}; allowed: {FALLBACKS}")
+        if linear_solver not in LINEAR_SOLVERS:
+            raise ValueError(f"linear_solver: got {linear_solver!r}; allowed: {LINEAR_SOLVERS}")
         self.problem = problem
         dyn = problem.dynamics
         self.kernels = SegmentKernels(dyn.block_modes)
@@ -130,7 +137,7 @@ class MultipleShooting:
         self.threads = int(numba.get_num_threads())
         self._grid(int(ns), int(ni))
         self.system = BlockSystem(self.ns, self.n, self.N, problem.initial_jacobian(),
-                                  permc_spec)
+                                  permc_spec, linear_solver, self.threads)
         self._groups = [np.arange(self.n), np.array([self.n]), np.arange(self.n + 1, 2 * self.n + 1),
                         np.array([2 * self.n + 1])]
 

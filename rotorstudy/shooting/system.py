@@ -1,16 +1,31 @@
 """The multiple-shooting Jacobian: its sparse pattern, assembly and factorisation (DESIGN §7).
 
 Rows ``[∂r_a/∂Z_0]``, ``[G_j, -I]`` at block columns (j, j+1), ``[∂r_b/∂Z_NS]``: with this row
-order M is *almost block diagonal* (a band of half-width about 1.5 N). It is assembled as a
-``scipy.sparse`` CSC matrix on a pattern fixed once per solver and factored by SuperLU
-(:func:`scipy.sparse.linalg.splu`, partial pivoting): never dense, no condensing (the condensed
-``G_{NS-1}...G_0`` is hopelessly ill-conditioned for an unstable system).
+order M is *almost block diagonal* (a band of half-width about 1.5 N). Never dense, no
+condensing (the condensed ``G_{NS-1}...G_0`` is hopelessly ill-conditioned for an unstable
+system). Two factorisations, both Gaussian elimination with partial pivoting of the equilibrated
+M:
+
+- ``"abd"`` (default): block by block on the structure (:mod:`rotorstudy.kernels.abd`), from
+  both ends at once (two threads when the solver has two), no sparse matrix built;
+- ``"superlu"``: M assembled as a ``scipy.sparse`` CSC matrix on a pattern fixed once per solver
+  and factored by SuperLU (:func:`scipy.sparse.linalg.splu`), the general sparse way.
+
+Both report a singular M the same way (:meth:`BlockSystem.factor`); a suspiciously small pivot
+is judged by a condition estimate, which uses SuperLU's factors in either case.
 """
 from __future__ import annotations
+
+import threading
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import LinearOperator, onenormest, splu
+
+from rotorstudy.kernels import abd
+
+#: the factorisations of M (module docstring)
+LINEAR_SOLVERS = ("abd", "superlu")
 
 #: min |U_ii| / max |U_ii| of the equilibrated LU factors below which M is suspected singular
 SINGULAR_PIVOT_RATIO = 1e-13
@@ -23,13 +38,51 @@ class Singular(Exception):
 
 
 class Factors:
-    """LU factors of the equilibrated matrix Dr M Dc; solve(b) returns M^-1 b."""
+    """SuperLU's factors of the equilibrated matrix Dr M Dc; solve(b) returns M^-1 b."""
 
     def __init__(self, lu, rs, cs):
         self.lu, self.rs, self.cs = lu, rs, cs
 
     def solve(self, b):
         return self.cs * self.lu.solve(self.rs * b)
+
+
+def _both(top, bottom, threads):
+    """Run the two halves, on two threads if ``threads`` >= 2 (the kernels release the GIL)."""
+    if threads < 2:
+        top()
+        bottom()
+        return
+    worker = threading.Thread(target=bottom)
+    worker.start()
+    try:
+        top()
+    finally:
+        worker.join()
+
+
+class BlockFactors:
+    """The block factors of the equilibrated Dr M Dc (:mod:`rotorstudy.kernels.abd`, split at
+    node m); solve(b) returns M^-1 b, its two halves on two threads if ``threads`` >= 2 (the
+    same numbers either way)."""
+
+    def __init__(self, S, piv, Fm, pivm, m, rs, cs, threads):
+        self.S, self.piv, self.Fm, self.pivm, self.m = S, piv, Fm, pivm, m
+        self.rs, self.cs, self.threads = rs, cs, threads
+
+    def solve(self, b):
+        S, piv, m = self.S, self.piv, self.m
+        b = np.ascontiguousarray(self.rs * b)
+        x = np.empty_like(self.cs)
+        y = np.empty((S.shape[0], self.cs.shape[1]))
+        r0 = S.shape[1] - self.cs.shape[1]
+        top, bottom = np.empty(r0), np.empty(r0)
+        _both(lambda: abd.forward_top(S, piv, m, b, y, top),
+              lambda: abd.forward_bottom(S, piv, m, b, y, bottom), self.threads)
+        abd.solve_middle(self.Fm, self.pivm, top, bottom, x[m])
+        _both(lambda: abd.back_top(S, y, m, x), lambda: abd.back_bottom(S, y, m, x),
+              self.threads)
+        return (self.cs * x).ravel()
 
 
 class BlockSystem:
@@ -43,12 +96,21 @@ class BlockSystem:
         The constant initial-condition rows ∂r_a/∂Z_0.
     permc_spec : str
         SuperLU column ordering (``"NATURAL"`` keeps all fill inside the band).
+    linear_solver : {'abd', 'superlu'}
+        The factorisation (module docstring).
+    threads : int
+        Threads for the two halves of the ``abd`` factorisation (1: one after the other; the
+        factors are the same either way).
     """
 
-    def __init__(self, ns, n, N, Ja, permc_spec="NATURAL"):
+    def __init__(self, ns, n, N, Ja, permc_spec="NATURAL", linear_solver="abd", threads=1):
+        if linear_solver not in LINEAR_SOLVERS:
+            raise ValueError(f"linear_solver: got {linear_solver!r}; allowed: {LINEAR_SOLVERS}")
         self.ns, self.n, self.N = ns, n, N
         self.Ja = Ja
         self.permc_spec = permc_spec
+        self.linear_solver = linear_solver
+        self.threads = int(threads)
         self._build_pattern()
 
     def _build_pattern(self):
@@ -92,16 +154,16 @@ class BlockSystem:
     def _equilibration(self, G, Jb):
         """Row scales (of Ja, the segments, Jb) and column scales (NS + 1, N): unit maxima."""
         ns, N, Ja = self.ns, self.N, self.Ja
-        absG = np.abs(G)
         row_a = np.abs(Ja).max(axis=1)
-        row_g = np.maximum(absG.max(axis=2), 1.0)            # the -I entry counts too
         row_b = np.abs(Jb).max(axis=1)
-        rows = np.concatenate([row_a, row_g.ravel(), row_b])
-        if not np.all(np.isfinite(rows)) or np.any(rows == 0.0):
+        edge = np.concatenate([row_a, row_b])
+        if not np.all(np.isfinite(edge)) or np.any(edge == 0.0):
             raise Singular("a zero or non-finite row")
-        ra, rg, rb = 1.0 / row_a, 1.0 / row_g, 1.0 / row_b
+        ra, rb = 1.0 / row_a, 1.0 / row_b
+        rg = np.empty((ns, N))                 # segment rows: the -I entry counts too
         col = np.zeros((ns + 1, N))
-        col[:-1] = (absG * rg[:, :, None]).max(axis=1)
+        if not abd.segment_scales(np.ascontiguousarray(G), rg, col[:-1]):
+            raise Singular("a zero or non-finite row")
         col[1:] = np.maximum(col[1:], rg)                     # -I of segment j-1 in node j
         col[0] = np.maximum(col[0], (np.abs(Ja) * ra[:, None]).max(axis=0))
         col[-1] = np.maximum(col[-1], (np.abs(Jb) * rb[:, None]).max(axis=0))
@@ -112,14 +174,16 @@ class BlockSystem:
     def factor(self, G, Jb):
         """LU factors of the equilibrated M (rows, then columns, scaled to unit maximum).
 
-        The scaling is done on the blocks before assembly. Singular if SuperLU meets an exactly
-        zero pivot, or if the pivots span more than 1/SINGULAR_PIVOT_RATIO and a 1-norm estimate
-        of the condition number of the equilibrated matrix exceeds 1/SINGULAR_RCOND.
+        The scaling is done on the blocks (before assembly, for SuperLU). Singular if the
+        elimination meets an exactly zero or a non-finite pivot, or if the pivots span more
+        than 1/SINGULAR_PIVOT_RATIO and a 1-norm estimate of the condition number of the
+        equilibrated matrix exceeds 1/SINGULAR_RCOND.
         """
         ra, rg, rb, cs = self._equilibration(G, Jb)
-        M = self.assemble(G * rg[:, :, None] * cs[:-1, None, :], Jb * rb[:, None] * cs[-1],
-                          self.Ja * ra[:, None] * cs[0], -rg * cs[1:])
         rs = np.concatenate([ra, rg.ravel(), rb])
+        if self.linear_solver == "abd":
+            return self._factor_blocks(G, Jb, ra, rg, rb, cs, rs)
+        M = self._scaled_matrix(G, Jb, ra, rg, rb, cs)
         try:
             lu = splu(M, permc_spec=self.permc_spec)
         except RuntimeError as exc:             # "Factor is exactly singular"
@@ -128,9 +192,54 @@ class BlockSystem:
         if not np.all(np.isfinite(diag)):
             raise Singular("non-finite pivots")
         if diag.min() / diag.max() <= SINGULAR_PIVOT_RATIO:
-            op = LinearOperator(M.shape, matvec=lu.solve, rmatvec=lambda b: lu.solve(b, "T"),
-                                dtype=float)
-            cond = onenormest(op) * float(abs(M).sum(axis=0).max())
-            if not cond < 1.0 / SINGULAR_RCOND:
-                raise Singular(f"condition number estimate {cond:.1e}")
+            self._check_condition(M, lu)
         return Factors(lu, rs, cs.ravel())
+
+    def _scaled_matrix(self, G, Jb, ra, rg, rb, cs):
+        return self.assemble(G * rg[:, :, None] * cs[:-1, None, :], Jb * rb[:, None] * cs[-1],
+                             self.Ja * ra[:, None] * cs[0], -rg * cs[1:])
+
+    @staticmethod
+    def _check_condition(M, lu):
+        """Singular if the condition estimate of M (SuperLU's factors ``lu``) is too large."""
+        op = LinearOperator(M.shape, matvec=lu.solve, rmatvec=lambda b: lu.solve(b, "T"),
+                            dtype=float)
+        cond = onenormest(op) * float(abs(M).sum(axis=0).max())
+        if not cond < 1.0 / SINGULAR_RCOND:
+            raise Singular(f"condition number estimate {cond:.1e}")
+
+    def _factor_blocks(self, G, Jb, ra, rg, rb, cs, rs):
+        """The block factorisation from both ends (:mod:`rotorstudy.kernels.abd`)."""
+        ns, N = self.ns, self.N
+        G = np.ascontiguousarray(G)
+        Ja_s = np.ascontiguousarray(self.Ja * ra[:, None] * cs[0])
+        Jb_s = np.ascontiguousarray(Jb * rb[:, None] * cs[-1])
+        m = ns // 2                             # fixed: the same factors on 1 or 2 threads
+        S = np.empty((ns, Ja_s.shape[0] + N, 2 * N))
+        piv = np.empty((ns, N), dtype=np.int64)
+        Fm = np.empty((N, N))
+        pivm = np.empty(N, dtype=np.int64)
+        spans = {}
+
+        def top():
+            spans["top"] = abd.factor_top(Ja_s, G, rg, cs, m, S, piv)
+
+        def bottom():
+            spans["bottom"] = abd.factor_bottom(Jb_s, G, rg, cs, m, S, piv)
+
+        _both(top, bottom, self.threads)
+        spans["middle"] = abd.factor_middle(Ja_s, Jb_s, S, m, Fm, pivm)
+        lo = min(v[0] for v in spans.values())
+        hi = max(v[1] for v in spans.values())
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            raise Singular("non-finite pivots")
+        if lo == 0.0:
+            raise Singular("a zero pivot: factor is exactly singular")
+        if lo / hi <= SINGULAR_PIVOT_RATIO:
+            M = self._scaled_matrix(G, Jb, ra, rg, rb, cs)
+            try:
+                lu = splu(M, permc_spec=self.permc_spec)
+            except RuntimeError as exc:
+                raise Singular(str(exc)) from None
+            self._check_condition(M, lu)
+        return BlockFactors(S, piv, Fm, pivm, m, rs, cs, self.threads)
