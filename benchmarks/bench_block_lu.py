@@ -5,8 +5,9 @@ by side (issue 15, "M1 and M2 at the structure's limit").
 
 The study's bob-up from hover at NS{ns}-NI6 (``reduced: exact``, the study's problem) at the
 impulsive start: the blocks once, then per round and thread count (1, 2) the factorisation
-(equilibration included) and one back-substitution by each method, interleaved SuperLU, block,
-SuperLU, block, ...; best and median of the rounds. The two solutions are compared (relative
+(equilibration included), the first back-substitution after it, and the best of five more
+(warm caches: a damped Newton iteration solves two to four times with one factorisation) by
+each method, interleaved SuperLU, block, SuperLU, block, ...; best and median of the rounds. The two solutions are compared (relative
 maximum difference). Needs the pipeline's results/linear/hover.nc. Prints a markdown table.
 """
 import argparse
@@ -40,9 +41,9 @@ def main():
     cfg["aircraft"] = str(ROOT / cfg["aircraft"])
     cfg = solve_slice(cfg, "bobup")
     lin = io.read_dataset(ROOT / "results" / "linear" / "hover.nc")
-    print("| model | N | threads | method | factor: best s (median) | solve: best s | "
-          "max rel. difference |")
-    print("|---|---|---|---|---|---|---|")
+    print("| model | N | threads | method | factor: best s (median) | first solve: best s | "
+          "warm solve: best s | max rel. difference |")
+    print("|---|---|---|---|---|---|---|---|")
     for model in args.models:
         prob = solve.build_problem(cfg, "bobup", model, lin)
         for threads in (1, 2):
@@ -54,7 +55,7 @@ def main():
             ms.kernels.warm_up(ms.P, ms.tgt, Z)
             G, _, _, _ = ms.blocks(Z)
             F, _ = ms.residual(Z)
-            times = {ls: {"factor": [], "solve": []} for ls in METHODS}
+            times = {ls: {"factor": [], "solve": [], "warm": []} for ls in METHODS}
             x = {}
             for ls in METHODS:                           # untimed: compile or load the kernels
                 solvers[ls].factor(G, Z).solve(F)
@@ -64,12 +65,14 @@ def main():
                     ts, x[ls] = timed(lambda: lu.solve(F))
                     times[ls]["factor"].append(tf)
                     times[ls]["solve"].append(ts)
+                    times[ls]["warm"].append(min(timed(lambda: lu.solve(F))[0] for _ in range(5)))
             ref = x["superlu"]
             diff = float(np.max(np.abs(x["abd"] - ref)) / np.max(np.abs(ref)))
             for ls in METHODS:
                 tf = times[ls]["factor"]
                 print(f"| {model} | {ms.N} | {ms.threads} | {ls} | {min(tf):.4f} "
                       f"({statistics.median(tf):.4f}) | {min(times[ls]['solve']):.4f} | "
+                      f"{min(times[ls]['warm']):.4f} | "
                       f"{diff if ls == 'abd' else 0.0:.1e} |", flush=True)
 
 

@@ -242,6 +242,7 @@ class MultipleShooting:
         if Z.shape != (self.ns + 1, self.N):
             raise ValueError(f"Z0 must have shape {(self.ns + 1, self.N)}, got {Z.shape}")
         self.kernels.warm_up(self.P, self.tgt, Z)
+        self.system.warm_up()
         out = DampedNewton(self, self.jacobian, **self.newton_options).run(Z)
         return self._result(out)
 

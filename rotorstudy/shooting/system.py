@@ -143,6 +143,17 @@ class BlockSystem:
         self.size = size
         self._minus_ones = -np.ones(ns * N)
 
+    def warm_up(self):
+        """Load (or compile) the block LU's kernels on a two-segment system of the same sizes,
+        so that the first iteration's time excludes it (as the segment kernels' warm-up does)."""
+        if self.linear_solver != "abd":
+            return
+        n, N = self.n, self.N
+        eye = np.eye(N)
+        tiny = BlockSystem(2, n, N, eye[:n + 1].copy(), self.permc_spec, "abd", self.threads)
+        lu = tiny.factor(np.stack([eye, eye]), eye[n + 1:].copy())
+        lu.solve(np.ones(tiny.size))
+
     def assemble(self, G, Jb, Ja=None, minus=None):
         """CSC matrix M from its blocks (``minus``: the (NS, N) entries standing for -I)."""
         Ja = self.Ja if Ja is None else Ja
