@@ -23,14 +23,16 @@ Gaussian elimination with partial pivoting restricted to this structure needs on
 - *In the middle*: the two carries meet on node m, r0 + r0 = N rows on N columns, one dense LU.
 
 Eliminating from both ends is Gaussian elimination with partial pivoting of the matrix with its
-rows and unknowns in another order (the "twisted" or "burn at both ends" order), stable in the
+unknowns in another order (nodes 0 .. m-1, NS .. m+1, then m: the "twisted" or "burn at both
+ends" order; the pivot search meets every row with a non-zero in the column), stable in the
 same sense; its two halves are independent, so they run on two threads. The split m = NS // 2
 is fixed whatever the thread count: the factors, and so every solve, are bit-identical on one
 thread and on two. Nothing is condensed (no product of blocks: the condensed G_{NS-1}...G_0 is
 hopelessly ill-conditioned for an unstable system).
 
-Cost per segment: about 2 (r0 + N) N 2N flops at most (54 kflop for N = 26, 330 kflop for
-N = 44), in row-major loops over contiguous rows; zero multipliers are skipped.
+Cost per segment: at most sum_k (r0 + N - k - 1)(2N - k - 1) multiply-adds over the N columns
+(27 000 for N = 26, 132 000 for N = 44); zero multipliers and the pivot row's zero entries are
+skipped.
 """
 import numpy as np
 
@@ -131,43 +133,28 @@ def _load(A, carry, G, rg, cs_g, dm, r0, N, bottom):
 
 
 @njit
-def factor_top(Ja, G, rg, cs, m, S, piv):
-    """Eliminate nodes 0 .. m-1 from the top into S[:m], piv[:m]; returns (min, max) |pivot|.
-    ``cs`` (NS + 1, N) column scales, ``rg`` (NS, N) row scales of the segments."""
-    r0 = Ja.shape[0]
-    N = G.shape[1]
-    pmin = np.inf
-    pmax = 0.0
-    carry = np.empty((r0, N))
-    for j in range(m):
-        if j == 0:
-            carry[:] = Ja
-        else:
-            carry[:] = S[j - 1, N:, N:]
-        dm = -rg[j] * cs[j + 1]
-        _load(S[j], carry, G[j], rg[j], cs[j], dm, r0, N, False)
-        lo, hi = _eliminate(S[j], N, piv[j])
-        pmin = min(pmin, lo)
-        pmax = max(pmax, hi)
-    return pmin, pmax
-
-
-@njit
-def factor_bottom(Jb, G, rg, cs, m, S, piv):
-    """Eliminate nodes NS .. m+1 from the bottom into S[m:], piv[m:]; returns (min, max)
+def factor_half(edge, G, rg, cs, m, S, piv, bottom):
+    """Eliminate one half into S and piv: from the top (``bottom`` False: segments 0 .. m-1,
+    nodes 0 .. m-1, starting from the initial rows ``edge`` = Ja) or from the bottom (True:
+    segments NS-1 .. m, nodes NS .. m+1, from the terminal rows ``edge`` = Jb). ``cs``
+    (NS + 1, N) column scales, ``rg`` (NS, N) row scales of the segments. Returns (min, max)
     |pivot|."""
-    r0 = Jb.shape[0]
+    r0 = edge.shape[0]
     ns, N = G.shape[0], G.shape[1]
+    count = ns - m if bottom else m
+    step = -1 if bottom else 1
+    first = ns - 1 if bottom else 0
     pmin = np.inf
     pmax = 0.0
     carry = np.empty((r0, N))
-    for j in range(ns - 1, m - 1, -1):
-        if j == ns - 1:
-            carry[:] = Jb
+    for k in range(count):
+        j = first + step * k
+        if k == 0:
+            carry[:] = edge
         else:
-            carry[:] = S[j + 1, N:, N:]
+            carry[:] = S[j - step, N:, N:]      # the rows the segment before left over
         dm = -rg[j] * cs[j + 1]
-        _load(S[j], carry, G[j], rg[j], cs[j], dm, r0, N, True)
+        _load(S[j], carry, G[j], rg[j], cs[j], dm, r0, N, bottom)
         lo, hi = _eliminate(S[j], N, piv[j])
         pmin = min(pmin, lo)
         pmax = max(pmax, hi)
@@ -225,31 +212,23 @@ def _backward(A, y, xnext, out, N):
 
 
 @njit
-def forward_top(S, piv, m, b, y, carry):
-    """Forward elimination of b (M's row order) through the top blocks 0 .. m-1: y[j] for
-    j < m, and the right-hand side left on node m into ``carry`` (r0)."""
+def forward_half(S, piv, m, b, y, carry, bottom):
+    """Forward elimination of b (M's row order) through one half's blocks (as
+    :func:`factor_half`): y[j] for its segments, and the right-hand side left on node m into
+    ``carry`` (r0)."""
     ns, R, _ = S.shape
     r0 = carry.shape[0]
     N = R - r0
+    count = ns - m if bottom else m
+    step = -1 if bottom else 1
+    first = ns - 1 if bottom else 0
     s = np.empty(R)
-    carry[:] = b[:r0]
-    for j in range(m):
-        s[:r0] = carry
-        s[r0:] = b[r0 + j * N:r0 + (j + 1) * N]
-        _forward(S[j], piv[j], s, N)
-        y[j] = s[:N]
-        carry[:] = s[N:]
-
-
-@njit
-def forward_bottom(S, piv, m, b, y, carry):
-    """The same through the bottom blocks NS-1 .. m: y[j] for j >= m, ``carry`` on node m."""
-    ns, R, _ = S.shape
-    r0 = carry.shape[0]
-    N = R - r0
-    s = np.empty(R)
-    carry[:] = b[r0 + ns * N:]
-    for j in range(ns - 1, m - 1, -1):
+    if bottom:
+        carry[:] = b[r0 + ns * N:]
+    else:
+        carry[:] = b[:r0]
+    for k in range(count):
+        j = first + step * k
         s[:r0] = carry
         s[r0:] = b[r0 + j * N:r0 + (j + 1) * N]
         _forward(S[j], piv[j], s, N)
@@ -288,16 +267,16 @@ def back_bottom(S, y, m, x):
 
 @njit
 def solve(S, piv, Fm, pivm, m, b, x):
-    """x = M^-1 b for the factors of :func:`factor_top`, :func:`factor_bottom` and
-    :func:`factor_middle` (b in M's row order, x (NS + 1, N) by node), on one thread."""
+    """x = M^-1 b for the factors of :func:`factor_half` (both halves) and :func:`factor_middle`
+    (b in M's row order, x (NS + 1, N) by node), on one thread."""
     ns, R, _ = S.shape
     N = Fm.shape[0]
     r0 = R - N
     y = np.empty((ns, N))
     top = np.empty(r0)
     bottom = np.empty(r0)
-    forward_top(S, piv, m, b, y, top)
-    forward_bottom(S, piv, m, b, y, bottom)
+    forward_half(S, piv, m, b, y, top, False)
+    forward_half(S, piv, m, b, y, bottom, True)
     solve_middle(Fm, pivm, top, bottom, x[m])
     back_top(S, y, m, x)
     back_bottom(S, y, m, x)

@@ -77,8 +77,8 @@ class BlockFactors:
         y = np.empty((S.shape[0], self.cs.shape[1]))
         r0 = S.shape[1] - self.cs.shape[1]
         top, bottom = np.empty(r0), np.empty(r0)
-        _both(lambda: abd.forward_top(S, piv, m, b, y, top),
-              lambda: abd.forward_bottom(S, piv, m, b, y, bottom), self.threads)
+        _both(lambda: abd.forward_half(S, piv, m, b, y, top, False),
+              lambda: abd.forward_half(S, piv, m, b, y, bottom, True), self.threads)
         abd.solve_middle(self.Fm, self.pivm, top, bottom, x[m])
         _both(lambda: abd.back_top(S, y, m, x), lambda: abd.back_bottom(S, y, m, x),
               self.threads)
@@ -233,10 +233,10 @@ class BlockSystem:
         spans = {}
 
         def top():
-            spans["top"] = abd.factor_top(Ja_s, G, rg, cs, m, S, piv)
+            spans["top"] = abd.factor_half(Ja_s, G, rg, cs, m, S, piv, False)
 
         def bottom():
-            spans["bottom"] = abd.factor_bottom(Jb_s, G, rg, cs, m, S, piv)
+            spans["bottom"] = abd.factor_half(Jb_s, G, rg, cs, m, S, piv, True)
 
         _both(top, bottom, self.threads)
         spans["middle"] = abd.factor_middle(Ja_s, Jb_s, S, m, Fm, pivm)
