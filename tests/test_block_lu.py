@@ -8,7 +8,7 @@ from rotorstudy.kernels import abd
 from rotorstudy.maneuvers import maneuver_from_config
 from rotorstudy.ocp import LinearDynamics, TrackingProblem, load_linear_model
 from rotorstudy.shooting import MultipleShooting
-from rotorstudy.shooting.system import BlockSystem, Singular
+from rotorstudy.shooting.system import BlockFactors, BlockSystem, Singular
 from rotorstudy.testing import synthetic_linear_dataset
 
 
@@ -43,10 +43,9 @@ def block_solve(Ja, G, rg, cs, Jb, m, b):
     pivm = np.empty(N, dtype=np.int64)
     abd.factor_half(Ja, G, rg, cs, m, S, piv, False)
     abd.factor_half(Jb, G, rg, cs, m, S, piv, True)
-    lo, hi = abd.factor_middle(Ja, Jb, S, m, Fm, pivm)
-    x = np.empty((ns + 1, N))
-    abd.solve(S, piv, Fm, pivm, m, b, x)
-    return x.ravel(), piv
+    abd.factor_middle(Ja, Jb, S, m, Fm, pivm)
+    unit = BlockFactors(S, piv, Fm, pivm, m, np.ones(b.size), np.ones((ns + 1, N)), threads=1)
+    return unit.solve(b), piv
 
 
 @pytest.mark.parametrize("zero_diagonal", [False, True])

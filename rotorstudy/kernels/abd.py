@@ -50,12 +50,10 @@ def segment_scales(G, rg, colg):
             mx = 1.0
             for b in range(N):
                 v = abs(G[j, a, b])
+                if not np.isfinite(v):
+                    return False
                 if v > mx:
                     mx = v
-                elif not v <= mx:      # nan
-                    return False
-            if not np.isfinite(mx):
-                return False
             rg[j, a] = 1.0 / mx
         for b in range(N):
             colg[j, b] = 0.0
@@ -263,20 +261,3 @@ def back_bottom(S, y, m, x):
     N = y.shape[1]
     for j in range(m, ns):
         _backward(S[j], y[j], x[j], x[j + 1], N)
-
-
-@njit
-def solve(S, piv, Fm, pivm, m, b, x):
-    """x = M^-1 b for the factors of :func:`factor_half` (both halves) and :func:`factor_middle`
-    (b in M's row order, x (NS + 1, N) by node), on one thread."""
-    ns, R, _ = S.shape
-    N = Fm.shape[0]
-    r0 = R - N
-    y = np.empty((ns, N))
-    top = np.empty(r0)
-    bottom = np.empty(r0)
-    forward_half(S, piv, m, b, y, top, False)
-    forward_half(S, piv, m, b, y, bottom, True)
-    solve_middle(Fm, pivm, top, bottom, x[m])
-    back_top(S, y, m, x)
-    back_bottom(S, y, m, x)

@@ -8,8 +8,9 @@ M:
 
 - ``"abd"`` (default): block by block on the structure (:mod:`rotorstudy.kernels.abd`), from
   both ends at once (two threads when the solver has two), no sparse matrix built;
-- ``"superlu"``: M assembled as a ``scipy.sparse`` CSC matrix on a pattern fixed once per solver
-  and factored by SuperLU (:func:`scipy.sparse.linalg.splu`), the general sparse way.
+- ``"superlu"``: M assembled as a ``scipy.sparse`` CSC matrix on a pattern built once per solver
+  (on the first assembly) and factored by SuperLU (:func:`scipy.sparse.linalg.splu`), the
+  general sparse way.
 
 Both report a singular M the same way (:meth:`BlockSystem.factor`); a suspiciously small pivot
 is judged by a condition estimate, which uses SuperLU's factors in either case.
@@ -48,17 +49,27 @@ class Factors:
 
 
 def _both(top, bottom, threads):
-    """Run the two halves, on two threads if ``threads`` >= 2 (the kernels release the GIL)."""
+    """Run the two halves, on two threads if ``threads`` >= 2 (the kernels release the GIL);
+    returns their results."""
     if threads < 2:
-        top()
-        bottom()
-        return
-    worker = threading.Thread(target=bottom)
+        return top(), bottom()
+    out = {}
+
+    def run_bottom():
+        try:
+            out["result"] = bottom()
+        except BaseException as exc:       # re-raised in the caller's thread
+            out["error"] = exc
+
+    worker = threading.Thread(target=run_bottom)
     worker.start()
     try:
-        top()
+        first = top()
     finally:
         worker.join()
+    if "error" in out:
+        raise out["error"]
+    return first, out["result"]
 
 
 class BlockFactors:
@@ -111,9 +122,13 @@ class BlockSystem:
         self.permc_spec = permc_spec
         self.linear_solver = linear_solver
         self.threads = int(threads)
-        self._build_pattern()
+        self.size = (ns + 1) * N
+        self._pattern = None           # built on the first assembly: only SuperLU needs it
 
     def _build_pattern(self):
+        """The CSC pattern of M and where each block entry goes in it (0.2 s for M1, 0.8 s for
+        M2 at NS1500: built only when a matrix is assembled, never on the default block LU's
+        path unless a near-singular pivot asks for the condition estimate)."""
         ns, n, N = self.ns, self.n, self.N
         r0 = n + 1
         rows, cols = [], []
@@ -132,16 +147,12 @@ class BlockSystem:
         cols.append(ns * N + b.ravel())
         rows = np.concatenate(rows)
         cols = np.concatenate(cols)
-        size = (ns + 1) * N
+        size = self.size
         ident = np.arange(rows.size, dtype=float) + 1.0   # +1: no explicit zeros dropped
         M = sp.coo_matrix((ident, (rows, cols)), shape=(size, size)).tocsc()
         if M.nnz != rows.size:
             raise RuntimeError("internal error: duplicate entries in the shooting pattern")
-        self._perm = M.data.astype(np.int64) - 1
-        self._indices = M.indices.copy()
-        self._indptr = M.indptr.copy()
-        self.size = size
-        self._minus_ones = -np.ones(ns * N)
+        self._pattern = (M.data.astype(np.int64) - 1, M.indices.copy(), M.indptr.copy())
 
     def warm_up(self):
         """Load (or compile) the block LU's kernels on a two-segment system of the same sizes,
@@ -156,11 +167,13 @@ class BlockSystem:
 
     def assemble(self, G, Jb, Ja=None, minus=None):
         """CSC matrix M from its blocks (``minus``: the (NS, N) entries standing for -I)."""
+        if self._pattern is None:
+            self._build_pattern()
+        perm, indices, indptr = self._pattern
         Ja = self.Ja if Ja is None else Ja
-        minus = self._minus_ones if minus is None else minus.ravel()
+        minus = -np.ones(self.ns * self.N) if minus is None else minus.ravel()
         data = np.concatenate([Ja.ravel(), G.ravel(), minus, Jb.ravel()])
-        return sp.csc_matrix((data[self._perm], self._indices, self._indptr),
-                             shape=(self.size, self.size))
+        return sp.csc_matrix((data[perm], indices, indptr), shape=(self.size, self.size))
 
     def _equilibration(self, G, Jb):
         """Row scales (of Ja, the segments, Jb) and column scales (NS + 1, N): unit maxima."""
@@ -195,10 +208,7 @@ class BlockSystem:
         if self.linear_solver == "abd":
             return self._factor_blocks(G, Jb, ra, rg, rb, cs, rs)
         M = self._scaled_matrix(G, Jb, ra, rg, rb, cs)
-        try:
-            lu = splu(M, permc_spec=self.permc_spec)
-        except RuntimeError as exc:             # "Factor is exactly singular"
-            raise Singular(str(exc)) from None
+        lu = self._superlu(M)
         diag = np.abs(lu.U.diagonal())
         if not np.all(np.isfinite(diag)):
             raise Singular("non-finite pivots")
@@ -209,6 +219,12 @@ class BlockSystem:
     def _scaled_matrix(self, G, Jb, ra, rg, rb, cs):
         return self.assemble(G * rg[:, :, None] * cs[:-1, None, :], Jb * rb[:, None] * cs[-1],
                              self.Ja * ra[:, None] * cs[0], -rg * cs[1:])
+
+    def _superlu(self, M):
+        try:
+            return splu(M, permc_spec=self.permc_spec)
+        except RuntimeError as exc:             # "Factor is exactly singular"
+            raise Singular(str(exc)) from None
 
     @staticmethod
     def _check_condition(M, lu):
@@ -230,27 +246,16 @@ class BlockSystem:
         piv = np.empty((ns, N), dtype=np.int64)
         Fm = np.empty((N, N))
         pivm = np.empty(N, dtype=np.int64)
-        spans = {}
-
-        def top():
-            spans["top"] = abd.factor_half(Ja_s, G, rg, cs, m, S, piv, False)
-
-        def bottom():
-            spans["bottom"] = abd.factor_half(Jb_s, G, rg, cs, m, S, piv, True)
-
-        _both(top, bottom, self.threads)
-        spans["middle"] = abd.factor_middle(Ja_s, Jb_s, S, m, Fm, pivm)
-        lo = min(v[0] for v in spans.values())
-        hi = max(v[1] for v in spans.values())
+        spans = _both(lambda: abd.factor_half(Ja_s, G, rg, cs, m, S, piv, False),
+                      lambda: abd.factor_half(Jb_s, G, rg, cs, m, S, piv, True), self.threads)
+        spans += (abd.factor_middle(Ja_s, Jb_s, S, m, Fm, pivm),)
+        lo = min(v[0] for v in spans)
+        hi = max(v[1] for v in spans)
         if not (np.isfinite(lo) and np.isfinite(hi)):
             raise Singular("non-finite pivots")
         if lo == 0.0:
             raise Singular("a zero pivot: factor is exactly singular")
         if lo / hi <= SINGULAR_PIVOT_RATIO:
             M = self._scaled_matrix(G, Jb, ra, rg, rb, cs)
-            try:
-                lu = splu(M, permc_spec=self.permc_spec)
-            except RuntimeError as exc:
-                raise Singular(str(exc)) from None
-            self._check_condition(M, lu)
+            self._check_condition(M, self._superlu(M))
         return BlockFactors(S, piv, Fm, pivm, m, rs, cs, self.threads)
