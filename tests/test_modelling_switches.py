@@ -174,9 +174,40 @@ def test_rotor_force_switch(bo105):
     assert np.hypot(fh0[0] - T * x[19], fh0[1] + T * x[20]) > 10.0        # [N]
 
 
+@pytest.mark.parametrize("speed", ["total", "tangential"])
+def test_rotor_force_profile_drag_closed_form(bo105, speed):
+    """tpp_normal_profile_drag adds to tpp_normal's hub force the blades' profile drag in the
+    disc plane, the H-force of the drag. Closed form with the blades unflapped, no body rates,
+    uniform inflow and constant delta (delta_2 = 0): the section drag (rho c delta / 2) U^2
+    acts along -e_t, U_T = Omega r + V_x sin psi + V_y cos psi; four blades cancel harmonics 1
+    to 3, so the hub force is -N rho c delta Omega (R^2 - r_0^2) / 4 (V_x, V_y) at every
+    instant: a drag along the in-plane wind, C_H = sigma delta mu (1 - r_0^2 / R^2) / 4. U_P is
+    the same all round the azimuth here, so the section speed's U_P^2 adds nothing to it. The
+    thrust is tpp_normal's; the moments differ only by the force's moment about the CG."""
+    mr = bo105.data["main_rotor"]
+    loads = {}
+    for force in ("tpp_normal", "tpp_normal_profile_drag"):
+        P = variant(bo105, modelling={"rotor_force": force, "section_speed": speed}).params.copy()
+        P[kp.P_SHAFT], P[kp.P_DELTA2], P[kp.P_ROOT] = 0.0, 0.0, 0.1
+        x = np.zeros(21)
+        x[0], x[1], x[2], x[12] = 32.0, -7.0, 1.5, 0.05
+        ro = np.empty(RO_SIZE)
+        main_rotor(x, np.array([0.21, 0.03, -0.05, 0.1]), 0.017, P, np.zeros(3), ro)
+        loads[force] = ro[RO_F:RO_M + 3].copy()
+    dF = loads["tpp_normal_profile_drag"][:3] - loads["tpp_normal"][:3]
+    R, r0 = mr["radius"], 0.1 * mr["radius"]
+    k = mr["n_blades"] * bo105["rho"] * mr["chord"] * mr["delta0"] * mr["omega"] * (R**2 - r0**2) / 4
+    np.testing.assert_allclose(dF[:2], [-k * 32.0, -k * -7.0], rtol=1e-12)
+    assert dF[2] == 0.0
+    hub = np.array([P[kp.P_XHUB], P[kp.P_YHUB], P[kp.P_ZHUB]])
+    np.testing.assert_allclose(loads["tpp_normal_profile_drag"][3:] - loads["tpp_normal"][3:],
+                               np.cross(hub, dF), rtol=1e-9, atol=1e-9)
+
+
 def test_unknown_rotor_force_is_refused(bo105):
     with pytest.raises(ConfigError, match="modelling.rotor_force: got 'momentum'; allowed: "
-                                          "one of: 'blade_element', 'tpp_normal'"):
+                                          "one of: 'blade_element', 'tpp_normal', "
+                                          "'tpp_normal_profile_drag'"):
         variant(bo105, modelling={"rotor_force": "momentum"})
 
 

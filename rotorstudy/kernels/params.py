@@ -27,7 +27,8 @@ NAMES = (
     "tp_area", "tp_x", "tp_z", "tp_a", "tp_cl_max", "tp_incidence",
     # vertical fin
     "fn_area", "fn_x", "fn_z", "fn_a", "fn_cl_max", "fn_incidence",
-    # modelling switches (1.0 on, 0.0 off; aircraft YAML section `modelling`)
+    # modelling switches (1.0 on, 0.0 off; rotor_force_tpp_normal 0 / 1 / 2 for blade_element /
+    # tpp_normal / tpp_normal_profile_drag; aircraft YAML section `modelling`)
     "inflow_moment_feedback", "inflow_skew_coupling", "inflow_skew_k", "rotor_sees_yaw_rate",
     "qs_rotor_body_acceleration", "rotor_force_tpp_normal", "section_up2",
     # numerics

@@ -158,6 +158,7 @@ def main_rotor(x, u, t, P, gb, out):
     span = R - r0
 
     fhx = fhy = fhz = 0.0 * lam0
+    fdx = fdy = 0.0 * lam0
     mhx = mhy = mhz = 0.0 * lam0
     ct = cs = cc = 0.0 * lam0
     for k in range(nb):
@@ -176,6 +177,7 @@ def main_rotor(x, u, t, P, gb, out):
         fax = fay = faz = 0.0 * lam0
         max_ = may = maz = 0.0 * lam0
         mflap = 0.0 * lam0
+        drag = 0.0 * lam0
         for i in range(ng):
             r = r0 + span * P[P_GAUSS + i]
             wgt = span * P[P_GAUSS + ng + i]
@@ -194,9 +196,12 @@ def main_rotor(x, u, t, P, gb, out):
             th = theta_k + twist * rbar
             # modelling.section_speed: U_T^2 + U_P^2 (Eq. 25) or U_T^2 (small angles)
             u2 = ut * ut + kup2 * up * up
+            hw = half * wgt
             dfz = half * (th * u2 - (1.0 + dela) * ut * up) * wgt
-            dfx = half * (th * ut * up - up * up + dela * u2) * wgt
+            dfd = hw * dela * u2  # the profile drag's part of the in-plane force
+            dfx = hw * (th * ut * up - up * up) + dfd
             dx, dy, dz = dfz * enx - dfx * etx, dfz * eny - dfx * ety, dfz * enz
+            drag += dfd
             fax += dx
             fay += dy
             faz += dz
@@ -276,16 +281,23 @@ def main_rotor(x, u, t, P, gb, out):
         fhx += fax
         fhy += fay
         fhz += faz
+        fdx -= drag * etx
+        fdy -= drag * ety
         mhx += mkx
         mhy += mky
         mhz += mkz
     # modelling switch (modelling.rotor_force): the hub force as integrated over the blade
-    # elements (default), or the thrust along the tip-path-plane normal (hub axes
+    # elements (0, default), or the thrust along the tip-path-plane normal (hub axes
     # T (beta_1c, -beta_1s, -1), T = -fhz, to first order in the flap angles): the in-plane
-    # force relative to the tip-path plane is dropped, the hub moments and the torque are kept
+    # force relative to the tip-path plane is dropped (1, tpp_normal) or only its profile-drag
+    # part kept, the blades' H-force (2, tpp_normal_profile_drag); hub moments and torque are
+    # always as integrated
     if P[P_TPP_FORCE] != 0.0:
         fhx = -fhz * b1c
         fhy = fhz * b1s
+        if P[P_TPP_FORCE] > 1.5:
+            fhx += fdx
+            fhy += fdy
     # back to body axes (T_HB^T) and moments about the CG
     fbx, fby, fbz = ci * fhx - si * fhz, fhy, si * fhx + ci * fhz
     mbx, mby, mbz = ci * mhx - si * mhz, mhy, si * mhx + ci * mhz

@@ -176,8 +176,8 @@ properties:
         description: the main-rotor blades see the body yaw rate
         type: boolean
       rotor_force:
-        description: the main-rotor hub force as integrated over the blade elements, or the thrust along the tip-path-plane normal
-        enum: [blade_element, tpp_normal]
+        description: the main-rotor hub force as integrated over the blade elements, or the thrust along the tip-path-plane normal, alone or with the blades' profile drag in the disc plane
+        enum: [blade_element, tpp_normal, tpp_normal_profile_drag]
       section_speed:
         description: the blade section's speed squared in the lift and drag, U_T^2 + U_P^2 (the paper's Eq. 25) or U_T^2 (the small-angle form of rotor theory)
         enum: [total, tangential]
