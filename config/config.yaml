@@ -49,10 +49,12 @@ validation:
     small_angle_sections: {modelling: {section_speed: tangential}}
     # the formulation Helisim's tables point to (config/aircraft/README.md): Coleman's gradient
     # without moment feedback, quasi-steady flapping without the body accelerations, the rotor
-    # force along the tip-path-plane normal, small-angle blade sections
+    # force along the tip-path-plane normal with the blades' profile drag in the disc plane,
+    # small-angle blade sections
     helisim_formulation: {modelling: {skew_gradient: coleman, inflow_harmonics: glauert,
                                       quasi_static_rotor_body_acceleration: false,
-                                      rotor_force: tpp_normal, section_speed: tangential}}
+                                      rotor_force: tpp_normal_profile_drag,
+                                      section_speed: tangential}}
 
 # Manoeuvres (paper Table 2, horizons of DESIGN section 6). Amplitudes in m (bob-up height,
 # slalom lateral position) or deg (turn heading), times in s. Weights: Table 1 / Eq. 17 for the

@@ -31,7 +31,8 @@ KNOT = 0.514444
 #: validation variant ``helisim_formulation``; config/aircraft/README.md)
 HELISIM_FORMULATION = {"modelling": {"skew_gradient": "coleman", "inflow_harmonics": "glauert",
                                      "quasi_static_rotor_body_acceleration": False,
-                                     "rotor_force": "tpp_normal", "section_speed": "tangential"}}
+                                     "rotor_force": "tpp_normal_profile_drag",
+                                     "section_speed": "tangential"}}
 
 
 def isolated_rotor(ac, u, mu=0.0, lam=0.0495, lam1c=0.0):
