@@ -106,6 +106,9 @@ def build_parameters(clean):
                                       "tpp_normal_profile_drag": 2.0}[md["rotor_force"]]
     # 1: the section speed squared is U_T^2 + U_P^2 (the paper's Eq. 25); 0: U_T^2 (small angles)
     vals["section_up2"] = 1.0 if md["section_speed"] == "total" else 0.0
+    # 1: the tailplane's and fin's force along the surface normal (no x component); 0: the lift
+    # perpendicular to the local flow (kernels/airframe.py)
+    vals["empennage_surface_normal"] = 1.0 if md["empennage_force"] == "surface_normal" else 0.0
     # the moment polynomials' coefficients in N m, or in N ft (times 0.3048 to N m): see the
     # evidence for the reading in config/aircraft/README.md
     length = {"m": 1.0, "ft": 0.3048}[fu["moment_length_unit"]]

@@ -242,6 +242,40 @@ def test_section_speed_thrust_heave_sensitivity(bo105, mu):
         assert slope == pytest.approx(expected, rel=1e-9)
 
 
+@pytest.mark.parametrize("form", ["lift", "surface_normal"])
+def test_empennage_force_closed_form(bo105, form):
+    """The tailplane at its incidence plus the flow angle atan(w/u), the fin at its incidence
+    plus atan(v/u) (no body rates): each carries L = (rho/2) V^2 S C_L, V^2 the speed squared in
+    its plane, C_L = cl_max tanh(a alpha / cl_max). `lift` puts L perpendicular to the local
+    flow, (L w/V, -L u/V) in (x, z) for the tailplane and (L v/V, -L u/V) in (x, y) for the fin;
+    `surface_normal` along the surfaces' normals, (0, -L). Moments about the CG from the
+    surfaces' positions."""
+    P = variant(bo105, modelling={"empennage_force": form}, fin={"incidence": -0.05}).params
+    x = np.zeros(12)
+    x[0], x[1], x[2] = 40.0, 5.0, 3.0
+    out = np.zeros(6)
+    empennage(x, P, out)
+    rho = bo105["rho"]
+    F = np.zeros(3)
+    M = np.zeros(3)
+    for k, vn, axis in ((kp.P_TP, x[2], 2), (kp.P_FIN, x[1], 1)):
+        area, xs, zs, a, clmax, inc = (P[k + j] for j in range(6))
+        V = np.hypot(x[0], vn)
+        L = 0.5 * rho * V**2 * area * clmax * np.tanh(a * (np.arctan2(vn, x[0]) + inc) / clmax)
+        f = np.zeros(3)
+        f[0], f[axis] = (L * vn / V, -L * x[0] / V) if form == "lift" else (0.0, -L)
+        F += f
+        M += np.cross([xs, 0.0, zs], f)
+    np.testing.assert_allclose(out[:3], F, rtol=1e-12)
+    np.testing.assert_allclose(out[3:], M, rtol=1e-12, atol=1e-9)
+
+
+def test_unknown_empennage_force_is_refused(bo105):
+    with pytest.raises(ConfigError, match="modelling.empennage_force: got 'drag'; allowed: "
+                                          "one of: 'lift', 'surface_normal'"):
+        variant(bo105, modelling={"empennage_force": "drag"})
+
+
 def test_unknown_section_speed_is_refused(bo105):
     with pytest.raises(ConfigError, match="modelling.section_speed: got 'exact'; allowed: "
                                           "one of: 'total', 'tangential'"):

@@ -4,7 +4,7 @@ import numpy as np
 from .inflow import atan2c
 from .jit import njit
 from .params import (
-    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FWASH, P_FX, P_FY, P_FZ, P_OMEGA, P_OMTR, P_R, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
+    P_ATR, P_BLOCK, P_D0TR, P_D2TR, P_EMP_NORMAL, P_FALIM, P_FIN, P_FM, P_FN, P_FVREF, P_FWASH, P_FX, P_FY, P_FZ, P_OMEGA, P_OMTR, P_R, P_RHO, P_RTR, P_SHAFT, P_STR, P_TP, P_XTR, P_ZTR,
 )
 
 
@@ -106,14 +106,19 @@ def _surface(P, k, vx, vn, rho):
     """Lift of a lifting surface: returns (force along x, force along the normal axis).
 
     vx : velocity along body x; vn : velocity along the surface-normal axis (z for the tailplane,
-    y for the fin). Lift is perpendicular to the local velocity in that plane; C_L saturates
-    smoothly at cl_max (C_L = cl_max tanh(a alpha / cl_max)). Profile drag is neglected.
+    y for the fin). The force (rho / 2) V^2 S C_L, V^2 = vx^2 + vn^2, is perpendicular to the
+    local velocity in that plane (modelling.empennage_force: lift, the default) or along the
+    surface's normal, with no x component (surface_normal: Padfield's tailplane and fin forces,
+    as the HEROES toolbox's stabiliser model says). C_L saturates smoothly at cl_max
+    (C_L = cl_max tanh(a alpha / cl_max)). Profile drag is neglected.
     """
     area, a, clmax, inc = P[k], P[k + 3], P[k + 4], P[k + 5]
     vv = np.sqrt(vx * vx + vn * vn + 1e-12)  # regularised at 1e-6 m/s (complex steps in hover)
     alpha = atan2c(vn, vx) + inc
     cl = clmax * np.tanh(a * alpha / clmax)
     half = 0.5 * rho * area * cl * vv
+    if P[P_EMP_NORMAL] != 0.0:
+        return 0.0 * half, -half * vv
     return half * vn, -half * vx
 
 

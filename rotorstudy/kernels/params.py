@@ -31,6 +31,7 @@ NAMES = (
     # tpp_normal / tpp_normal_profile_drag; aircraft YAML section `modelling`)
     "inflow_moment_feedback", "inflow_skew_coupling", "inflow_skew_k", "rotor_sees_yaw_rate",
     "qs_rotor_body_acceleration", "rotor_force_tpp_normal", "section_up2",
+    "empennage_surface_normal",
     # numerics
     "n_gauss",
 )
@@ -89,6 +90,7 @@ P_ROTOR_R = INDEX["rotor_sees_yaw_rate"]
 P_QS_ACC = INDEX["qs_rotor_body_acceleration"]
 P_TPP_FORCE = INDEX["rotor_force_tpp_normal"]
 P_SECTION_UP2 = INDEX["section_up2"]
+P_EMP_NORMAL = INDEX["empennage_surface_normal"]
 P_NG = INDEX["n_gauss"]
 
 

@@ -164,7 +164,8 @@ properties:
     type: object
     additionalProperties: false
     required: [inflow_harmonics, skew_gradient, rotor_sees_yaw_rate,
-               quasi_static_rotor_body_acceleration, rotor_force, section_speed]
+               quasi_static_rotor_body_acceleration, rotor_force, section_speed,
+               empennage_force]
     properties:
       inflow_harmonics:
         description: harmonic inflow model
@@ -181,6 +182,9 @@ properties:
       section_speed:
         description: the blade section's speed squared in the lift and drag, U_T^2 + U_P^2 (the paper's Eq. 25) or U_T^2 (the small-angle form of rotor theory)
         enum: [total, tangential]
+      empennage_force:
+        description: the tailplane's and fin's force perpendicular to the local flow (lift), or along the surface normal with no x component (Padfield's form)
+        enum: [lift, surface_normal]
       quasi_static_rotor_body_acceleration:
         description: the quasi-static rotor of M1 and M3 includes the blades' response to body accelerations
         type: boolean
