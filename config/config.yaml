@@ -45,16 +45,19 @@ validation:
     fin_blockage: {tail_rotor: {fin_blockage: true}}
     moments_in_m: {fuselage: {moment_length_unit: m}}
     fuselage_wash: {fuselage: {wash_factor: 1.0}}
+    fin_zero_incidence: {fin: {incidence: 0.0}}
+    empennage_surface_normal: {modelling: {empennage_force: surface_normal}}
     tpp_normal: {modelling: {rotor_force: tpp_normal}}
     small_angle_sections: {modelling: {section_speed: tangential}}
     # the formulation Helisim's tables point to (config/aircraft/README.md): Coleman's gradient
     # without moment feedback, quasi-steady flapping without the body accelerations, the rotor
     # force along the tip-path-plane normal with the blades' profile drag in the disc plane,
-    # small-angle blade sections
+    # small-angle blade sections, the tailplane's and fin's forces along their normals
     helisim_formulation: {modelling: {skew_gradient: coleman, inflow_harmonics: glauert,
                                       quasi_static_rotor_body_acceleration: false,
                                       rotor_force: tpp_normal_profile_drag,
-                                      section_speed: tangential}}
+                                      section_speed: tangential,
+                                      empennage_force: surface_normal}}
 
 # Manoeuvres (paper Table 2, horizons of DESIGN section 6). Amplitudes in m (bob-up height,
 # slalom lateral position) or deg (turn heading), times in s. Weights: Table 1 / Eq. 17 for the

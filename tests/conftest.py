@@ -32,7 +32,8 @@ KNOT = 0.514444
 HELISIM_FORMULATION = {"modelling": {"skew_gradient": "coleman", "inflow_harmonics": "glauert",
                                      "quasi_static_rotor_body_acceleration": False,
                                      "rotor_force": "tpp_normal_profile_drag",
-                                     "section_speed": "tangential"}}
+                                     "section_speed": "tangential",
+                                     "empennage_force": "surface_normal"}}
 
 
 def isolated_rotor(ac, u, mu=0.0, lam=0.0495, lam1c=0.0):

@@ -90,13 +90,15 @@ def test_lateral_symmetry_of_airframe_without_rotor_torque(bo105):
     """Mirror symmetry y -> -y of the non-rotating airframe parts: with the main rotor far from
     symmetric (it turns one way), check the fuselage and empennage alone. Sideslip +b and -b give
     opposite side force and yawing moment and equal longitudinal loads. Padfield's side-force
-    polynomial has small even terms (-6.9 N, -1.7 beta^2 N): they are the data's asymmetry, so
-    they are zeroed here."""
+    polynomial has small even terms (-6.9 N, -1.7 beta^2 N) and the fin is set at an incidence
+    (it pushes the tail to the right): they are the data's asymmetry, so they are zeroed here."""
     from rotorstudy.kernels import params as kp
     from rotorstudy.kernels.airframe import empennage, fuselage
 
     P = bo105.params.copy()
     P[kp.P_FY] = P[kp.P_FY + 2] = 0.0
+    assert P[kp.P_FIN + 5] != 0.0
+    P[kp.P_FIN + 5] = 0.0
 
     x = np.zeros(21)
     x[0], x[2] = 40.0, 2.0

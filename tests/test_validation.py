@@ -107,22 +107,64 @@ def test_helisim_formulation_is_the_pipelines_variant():
     assert cfg["validation"]["variants"]["helisim_formulation"] == HELISIM_FORMULATION
 
 
-def test_helisim_formulation_reproduces_the_published_hover_roots(bo105, reference):
+def test_helisim_formulation_reproduces_the_published_hover_and_60kt_roots(bo105, reference):
     """Helisim's formulation as its tables show it (config/aircraft/README.md: Coleman's
     gradient without moment feedback, no body accelerations, the tip-path-plane force with the
-    blades' profile drag, small-angle sections): every hover root within 5 % in modulus and
-    real part (measured at most 1.7 %), and at 60 kt the Dutch roll and heave within 5 % (0.6
-    and 2.5 %). The 60 kt spiral (13 %) and the phugoid's real part (22 %) are not."""
+    blades' profile drag, small-angle sections, the empennage's forces along its normals):
+    every hover root within 5 % in modulus and real part (measured at most 1.7 %); at 60 kt
+    the Dutch roll and heave within 5 % (0.6 and 2.5 %) and the spiral within 10 % (5.5 %; 13 %
+    with the fin at zero incidence). The phugoid's real part (22 %) is not."""
     ac = aircraft_from_dict(bo105.data, HELISIM_FORMULATION)
-    for speed, modes in ((0.0, None), (60.0, ("Dutch roll", "heave subsidence"))):
+    for speed, modes in ((0.0, None), (60.0, {"Dutch roll": 0.05, "heave subsidence": 0.05,
+                                              "spiral": 0.10})):
         eig = val.model_point(ac, speed, n_azimuth=24, with_m3=False)["eig_M1"]
         rows = val.compare_roots(eig, published_roots(reference, speed), speed)
         for r in rows:
             if modes is not None and r["mode"] not in modes:
                 continue
-            assert r["modulus_error"] < 0.05, r
+            tol = 0.05 if modes is None else modes[r["mode"]]
+            assert r["modulus_error"] < tol, r
             if abs(r["published"].imag) > 1e-9:
-                assert r["real_error"] < 0.05, r
+                assert r["real_error"] < tol, r
+
+
+def test_helisims_side_force_with_speed_needs_the_fins_incidence(bo105, reference):
+    """Helisim's Y_u at 60, 100 and 140 kt (its formulation): with the configured fin incidence
+    (HEROES's value, the fin pushing the tail to the right) positive and within 15 % (measured
+    11, 6 and 9 %); with the fin at zero incidence negative, the wrong sign. The fin's trim side
+    force is what Y_u sees (2 Y_fin / (m V)); an incidence of the other sign makes it more
+    negative still."""
+    i = val.PADFIELD_STATES.index
+    assert bo105.data["fin"]["incidence"] < 0.0
+    zero = copy.deepcopy(HELISIM_FORMULATION)
+    zero["fin"] = {"incidence": 0.0}
+    for ov, configured in ((HELISIM_FORMULATION, True), (zero, False)):
+        ac = aircraft_from_dict(bo105.data, ov)
+        for kt in (60, 100, 140):
+            pub = reference["A"][int(np.flatnonzero(reference["speeds_kt"] == kt)[0])]
+            yu = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"][i("v"), i("u")]
+            assert pub[i("v"), i("u")] > 0.0
+            if configured:
+                assert yu == pytest.approx(pub[i("v"), i("u")], rel=0.15), (kt, yu)
+            else:
+                assert yu < 0.0, (kt, yu)
+
+
+def test_helisims_sideslip_couplings_are_those_of_a_fin_force_along_its_normal(bo105, reference):
+    """With the fin carrying its trim lift, Helisim's X_v (60 kt) and M_v (100 kt) are those of
+    an empennage force along the surface's normal (its formulation: within 10 %, measured 3 and
+    1 %); with the lift perpendicular to the local flow the sideslip tilts the fin's lift
+    forward and, through the fin's height, pitches: 77 and 48 % off."""
+    i = val.PADFIELD_STATES.index
+    lift = copy.deepcopy(HELISIM_FORMULATION)
+    lift["modelling"]["empennage_force"] = "lift"
+    for ov, inside in ((HELISIM_FORMULATION, True), (lift, False)):
+        ac = aircraft_from_dict(bo105.data, ov)
+        for row, kt in (("u", 60), ("q", 100)):
+            pub = reference["A"][int(np.flatnonzero(reference["speeds_kt"] == kt)[0])]
+            ours = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"]
+            err = abs(ours[i(row), i("v")] / pub[i(row), i("v")] - 1.0)
+            assert (err < 0.10) if inside else (err > 0.40), (ov["modelling"], row, kt, err)
 
 
 def test_helisims_trim_attitude_needs_the_rotors_profile_drag_force(bo105, reference):
@@ -168,9 +210,8 @@ def test_helisims_low_speed_derivatives_are_those_of_a_fuselage_outside_the_wash
                    reason="issue 12 open: M_w at speed (config/aircraft/README.md, Open); the "
                    "60 kt phugoid's real part is 22 % off with Helisim's formulation")
 def test_helisim_formulation_60kt_phugoid_within_10_percent(bo105, reference):
-    """Issue 12's done-when for the 60 kt phugoid, one of the two 60 kt roots Helisim's
-    formulation misses (the spiral, 13 %, is the other): within 10 % in modulus and real part.
-    Strict: a fix makes this fail until it is unmarked."""
+    """Issue 12's done-when for the one 60 kt root Helisim's formulation misses: the phugoid
+    within 10 % in modulus and real part. Strict: a fix makes this fail until it is unmarked."""
     ac = aircraft_from_dict(bo105.data, HELISIM_FORMULATION)
     eig = val.model_point(ac, 60.0, n_azimuth=24, with_m3=False)["eig_M1"]
     (r,) = [r for r in val.compare_roots(eig, published_roots(reference, 60.0), 60.0)

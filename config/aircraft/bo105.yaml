@@ -73,7 +73,7 @@ fin:
   height: 1.0             # m             assumption: fin centre of pressure 1.0 m above the CG (not in the reference)
   lift_slope: 2.704       # rad^-1        Padfield
   cl_max: 2.0             # -             Padfield, |C_L| <= 2
-  incidence: 0.0          # rad           sources disagree in sign and value: a configuration choice, 0 here
+  incidence: -0.08116     # rad           HEROES rigidBo105 (Padfield's set): 0.08116 in its convention = -0.08116 here, the fin pushing the tail to the right as the tail rotor does (README.md here: sign, and Helisim's Y_u, N_u)
 
 # Modelling choices: switches with documented defaults (config/README.md).
 modelling:
