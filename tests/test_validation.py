@@ -33,9 +33,13 @@ def points(bo105):
     return {v: val.model_point(bo105, v, n_azimuth=24) for v in (0.0, 60.0)}
 
 
+def published_A(reference, v):
+    """The published state matrix at speed v [kt] (Padfield's state order)."""
+    return reference["A"][int(np.flatnonzero(reference["speeds_kt"] == v)[0])]
+
+
 def published_roots(reference, v):
-    i = int(np.flatnonzero(reference["speeds_kt"] == v)[0])
-    return np.linalg.eigvals(reference["A"][i])
+    return np.linalg.eigvals(published_A(reference, v))
 
 
 def test_reference_file_reads_in_padfields_layout(reference):
@@ -141,7 +145,7 @@ def test_helisims_side_force_with_speed_needs_the_fins_incidence(bo105, referenc
     for ov, configured in ((HELISIM_FORMULATION, True), (zero, False)):
         ac = aircraft_from_dict(bo105.data, ov)
         for kt in (60, 100, 140):
-            pub = reference["A"][int(np.flatnonzero(reference["speeds_kt"] == kt)[0])]
+            pub = published_A(reference, kt)
             yu = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"][i("v"), i("u")]
             assert pub[i("v"), i("u")] > 0.0
             if configured:
@@ -161,7 +165,7 @@ def test_helisims_sideslip_couplings_are_those_of_a_fin_force_along_its_normal(b
     for ov, inside in ((HELISIM_FORMULATION, True), (lift, False)):
         ac = aircraft_from_dict(bo105.data, ov)
         for row, kt in (("u", 60), ("q", 100)):
-            pub = reference["A"][int(np.flatnonzero(reference["speeds_kt"] == kt)[0])]
+            pub = published_A(reference, kt)
             ours = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"]
             err = abs(ours[i(row), i("v")] / pub[i(row), i("v")] - 1.0)
             assert (err < 0.10) if inside else (err > 0.40), (ov["modelling"], row, kt, err)
@@ -181,7 +185,7 @@ def test_helisims_trim_attitude_needs_the_rotors_profile_drag_force(bo105, refer
     for ov, lo, hi in ((HELISIM_FORMULATION, -0.1, 0.1), (without, 0.2, 1.0)):
         ac = aircraft_from_dict(bo105.data, ov)
         for kt in (60, 100, 140):
-            pub = reference["A"][int(np.flatnonzero(reference["speeds_kt"] == kt)[0])]
+            pub = published_A(reference, kt)
             ours = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"]
             diff = attitude(ours) - attitude(pub)      # > 0: ours nose-up of Helisim's
             assert lo < diff < hi, (ov["modelling"]["rotor_force"], kt, diff)
@@ -201,7 +205,7 @@ def test_helisims_low_speed_derivatives_are_those_of_a_fuselage_outside_the_wash
         ac = aircraft_from_dict(bo105.data, ov)
         A = {kt: val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"] for kt in (0, 20)}
         for row, col, kt, tol_in, tol_out in entries:
-            pub = reference["A"][int(np.flatnonzero(reference["speeds_kt"] == kt)[0])]
+            pub = published_A(reference, kt)
             err = abs(A[kt][i(row), i(col)] / pub[i(row), i(col)] - 1.0)
             assert (err < tol_in) if inside else (err > tol_out), (wash, row, col, kt, err)
 
