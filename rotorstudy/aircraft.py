@@ -100,10 +100,7 @@ def build_parameters(clean):
     vals["rotor_sees_yaw_rate"] = 1.0 if md["rotor_sees_yaw_rate"] else 0.0
     vals["qs_rotor_body_acceleration"] = (1.0 if md["quasi_static_rotor_body_acceleration"]
                                           else 0.0)
-    # 0: the hub force as integrated; 1: the thrust along the tip-path-plane normal; 2: that
-    # thrust and the blades' profile drag in the disc plane (kernels/rotor.py)
-    vals["rotor_force_tpp_normal"] = {"blade_element": 0.0, "tpp_normal": 1.0,
-                                      "tpp_normal_profile_drag": 2.0}[md["rotor_force"]]
+    vals["rotor_force"] = kp.ROTOR_FORCE[md["rotor_force"]]
     # 1: the section speed squared is U_T^2 + U_P^2 (the paper's Eq. 25); 0: U_T^2 (small angles)
     vals["section_up2"] = 1.0 if md["section_speed"] == "total" else 0.0
     # 1: the tailplane's and fin's force along the surface normal (no x component); 0: the lift

@@ -38,6 +38,11 @@ def published_A(reference, v):
     return reference["A"][int(np.flatnonzero(reference["speeds_kt"] == v)[0])]
 
 
+def m1_point(ac, v):
+    """Our trim and M1 at speed v [kt], 24 azimuths, without M3 (the Helisim comparisons)."""
+    return val.model_point(ac, v, n_azimuth=24, with_m3=False)
+
+
 def published_roots(reference, v):
     return np.linalg.eigvals(published_A(reference, v))
 
@@ -96,7 +101,7 @@ def test_coleman_gradient_brings_the_hover_and_60kt_roots_within_10_percent(bo10
     Pitt-Peters)."""
     ac = aircraft_from_dict(bo105.data, {"modelling": {"skew_gradient": "coleman"}})
     for speed in (0.0, 60.0):
-        eig = val.model_point(ac, speed, n_azimuth=24, with_m3=False)["eig_M1"]
+        eig = m1_point(ac, speed)["eig_M1"]
         for r in val.compare_roots(eig, published_roots(reference, speed), speed):
             if r["mode"] == "spiral":
                 continue                                   # the one root it does not bring in
@@ -121,7 +126,7 @@ def test_helisim_formulation_reproduces_the_published_hover_and_60kt_roots(bo105
     ac = aircraft_from_dict(bo105.data, HELISIM_FORMULATION)
     for speed, modes in ((0.0, None), (60.0, {"Dutch roll": 0.05, "heave subsidence": 0.05,
                                               "spiral": 0.10})):
-        eig = val.model_point(ac, speed, n_azimuth=24, with_m3=False)["eig_M1"]
+        eig = m1_point(ac, speed)["eig_M1"]
         rows = val.compare_roots(eig, published_roots(reference, speed), speed)
         for r in rows:
             if modes is not None and r["mode"] not in modes:
@@ -146,7 +151,7 @@ def test_helisims_side_force_with_speed_needs_the_fins_incidence(bo105, referenc
         ac = aircraft_from_dict(bo105.data, ov)
         for kt in (60, 100, 140):
             pub = published_A(reference, kt)
-            yu = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"][i("v"), i("u")]
+            yu = m1_point(ac, kt)["A_M1"][i("v"), i("u")]
             assert pub[i("v"), i("u")] > 0.0
             if configured:
                 assert yu == pytest.approx(pub[i("v"), i("u")], rel=0.15), (kt, yu)
@@ -166,7 +171,7 @@ def test_helisims_sideslip_couplings_are_those_of_a_fin_force_along_its_normal(b
         ac = aircraft_from_dict(bo105.data, ov)
         for row, kt in (("u", 60), ("q", 100)):
             pub = published_A(reference, kt)
-            ours = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"]
+            ours = m1_point(ac, kt)["A_M1"]
             err = abs(ours[i(row), i("v")] / pub[i(row), i("v")] - 1.0)
             assert (err < 0.10) if inside else (err > 0.40), (ov["modelling"], row, kt, err)
 
@@ -186,7 +191,7 @@ def test_helisims_trim_attitude_needs_the_rotors_profile_drag_force(bo105, refer
         ac = aircraft_from_dict(bo105.data, ov)
         for kt in (60, 100, 140):
             pub = published_A(reference, kt)
-            ours = val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"]
+            ours = m1_point(ac, kt)["A_M1"]
             diff = attitude(ours) - attitude(pub)      # > 0: ours nose-up of Helisim's
             assert lo < diff < hi, (ov["modelling"]["rotor_force"], kt, diff)
 
@@ -203,7 +208,7 @@ def test_helisims_low_speed_derivatives_are_those_of_a_fuselage_outside_the_wash
         ov = copy.deepcopy(HELISIM_FORMULATION)
         ov["fuselage"] = {"wash_factor": wash}
         ac = aircraft_from_dict(bo105.data, ov)
-        A = {kt: val.model_point(ac, kt, n_azimuth=24, with_m3=False)["A_M1"] for kt in (0, 20)}
+        A = {kt: m1_point(ac, kt)["A_M1"] for kt in (0, 20)}
         for row, col, kt, tol_in, tol_out in entries:
             pub = published_A(reference, kt)
             err = abs(A[kt][i(row), i(col)] / pub[i(row), i(col)] - 1.0)
@@ -217,7 +222,7 @@ def test_helisim_formulation_60kt_phugoid_within_10_percent(bo105, reference):
     """Issue 12's done-when for the one 60 kt root Helisim's formulation misses: the phugoid
     within 10 % in modulus and real part. Strict: a fix makes this fail until it is unmarked."""
     ac = aircraft_from_dict(bo105.data, HELISIM_FORMULATION)
-    eig = val.model_point(ac, 60.0, n_azimuth=24, with_m3=False)["eig_M1"]
+    eig = m1_point(ac, 60.0)["eig_M1"]
     (r,) = [r for r in val.compare_roots(eig, published_roots(reference, 60.0), 60.0)
             if r["mode"] == "phugoid"]
     assert r["modulus_error"] < 0.10 and r["real_error"] < 0.10, r

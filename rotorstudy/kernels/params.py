@@ -27,10 +27,10 @@ NAMES = (
     "tp_area", "tp_x", "tp_z", "tp_a", "tp_cl_max", "tp_incidence",
     # vertical fin
     "fn_area", "fn_x", "fn_z", "fn_a", "fn_cl_max", "fn_incidence",
-    # modelling switches (1.0 on, 0.0 off; rotor_force_tpp_normal 0 / 1 / 2 for blade_element /
-    # tpp_normal / tpp_normal_profile_drag; aircraft YAML section `modelling`)
+    # modelling switches (1.0 on, 0.0 off; rotor_force holds a ROTOR_FORCE code; aircraft YAML
+    # section `modelling`)
     "inflow_moment_feedback", "inflow_skew_coupling", "inflow_skew_k", "rotor_sees_yaw_rate",
-    "qs_rotor_body_acceleration", "rotor_force_tpp_normal", "section_up2",
+    "qs_rotor_body_acceleration", "rotor_force", "section_up2",
     "empennage_surface_normal",
     # numerics
     "n_gauss",
@@ -88,10 +88,17 @@ P_INFLOW_SKEW = INDEX["inflow_skew_coupling"]
 P_INFLOW_K = INDEX["inflow_skew_k"]
 P_ROTOR_R = INDEX["rotor_sees_yaw_rate"]
 P_QS_ACC = INDEX["qs_rotor_body_acceleration"]
-P_TPP_FORCE = INDEX["rotor_force_tpp_normal"]
+P_ROTOR_FORCE = INDEX["rotor_force"]
 P_SECTION_UP2 = INDEX["section_up2"]
 P_EMP_NORMAL = INDEX["empennage_surface_normal"]
 P_NG = INDEX["n_gauss"]
+
+# modelling.rotor_force, as its code in P[P_ROTOR_FORCE] (kernels/rotor.py): the hub force as
+# integrated over the blade elements; the thrust along the tip-path-plane normal; that thrust and
+# the blades' profile drag in the disc plane
+RF_BLADE_ELEMENT, RF_TPP_NORMAL, RF_TPP_PROFILE_DRAG = 0.0, 1.0, 2.0
+ROTOR_FORCE = {"blade_element": RF_BLADE_ELEMENT, "tpp_normal": RF_TPP_NORMAL,
+               "tpp_normal_profile_drag": RF_TPP_PROFILE_DRAG}
 
 
 def size(n_gauss):

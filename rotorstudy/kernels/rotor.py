@@ -46,8 +46,8 @@ import numpy as np
 from .jit import njit
 from .params import (
     P_A0, P_CHORD, P_DELTA0, P_DELTA2, P_EHINGE, P_GAUSS, P_IBETA, P_KBETA, P_NB, P_NG,
-    P_OMEGA, P_R, P_RHO, P_ROOT, P_ROTOR_R, P_SECTION_UP2, P_SHAFT, P_TPP_FORCE, P_TWIST,
-    P_XHUB, P_YHUB, P_ZHUB,
+    P_OMEGA, P_R, P_RHO, P_ROOT, P_ROTOR_FORCE, P_ROTOR_R, P_SECTION_UP2, P_SHAFT, P_TWIST,
+    P_XHUB, P_YHUB, P_ZHUB, RF_BLADE_ELEMENT, RF_TPP_PROFILE_DRAG,
 )
 from .inflow import atan2c, mass_flow
 
@@ -286,16 +286,16 @@ def main_rotor(x, u, t, P, gb, out):
         mhx += mkx
         mhy += mky
         mhz += mkz
-    # modelling switch (modelling.rotor_force): the hub force as integrated over the blade
-    # elements (0, default), or the thrust along the tip-path-plane normal (hub axes
-    # T (beta_1c, -beta_1s, -1), T = -fhz, to first order in the flap angles): the in-plane
-    # force relative to the tip-path plane is dropped (1, tpp_normal) or only its profile-drag
-    # part kept, the blades' H-force (2, tpp_normal_profile_drag); hub moments and torque are
-    # always as integrated
-    if P[P_TPP_FORCE] != 0.0:
+    # modelling switch (modelling.rotor_force, params.ROTOR_FORCE): the hub force as integrated
+    # over the blade elements (blade_element, default), or the thrust along the tip-path-plane
+    # normal (hub axes T (beta_1c, -beta_1s, -1), T = -fhz, to first order in the flap angles):
+    # the in-plane force relative to the tip-path plane is dropped (tpp_normal) or only its
+    # profile-drag part kept, the blades' H-force (tpp_normal_profile_drag); hub moments and
+    # torque are always as integrated
+    if P[P_ROTOR_FORCE] != RF_BLADE_ELEMENT:
         fhx = -fhz * b1c
         fhy = fhz * b1s
-        if P[P_TPP_FORCE] > 1.5:
+        if P[P_ROTOR_FORCE] == RF_TPP_PROFILE_DRAG:
             fhx += fdx
             fhy += fdy
     # back to body axes (T_HB^T) and moments about the CG
