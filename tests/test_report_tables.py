@@ -116,6 +116,20 @@ def test_table3_without_the_paper(tmp_path):
     assert "(paper)" not in (tmp_path / "t3.md").read_text()
 
 
+def test_table3_and_map_name_the_aircraft_and_the_file_they_read(tmp_path):
+    """A second aircraft's table and map carry its own name and results root (not the Bo-105's
+    name, nor results/linear/ when its linear models are elsewhere)."""
+    eigenvalues.write_table3(linear_file(), tmp_path / "t3.csv", tmp_path / "t3.md",
+                             with_paper=False, aircraft="Westland Lynx",
+                             source="results/lynx/linear/v60.nc")
+    md = (tmp_path / "t3.md").read_text()
+    assert md.startswith("# Table 3: system eigenvalues [rad/s], flight `v60`, Westland Lynx")
+    assert "Ours from `results/lynx/linear/v60.nc`" in md and "results/linear/" not in md
+    title = eigenvalues.build_eigenvalue_figure(linear_file(), with_paper=False,
+                                                aircraft="Westland Lynx")._suptitle.get_text()
+    assert "Westland Lynx" in title and "Bo-105" not in title
+
+
 def test_eigenvalue_map_shows_every_model_and_the_paper():
     fig = eigenvalues.build_eigenvalue_figure(linear_file())
     left, zoom = fig.axes

@@ -86,11 +86,17 @@ def _side_by_side(ours, with_paper):
     return lines
 
 
-def table3_markdown(ours, flight, with_paper=True):
-    """The Markdown of Table 3: side by side with the paper's, then ζ and ωn of ours."""
-    lines = [f"# Table 3: system eigenvalues [rad/s], flight `{flight}`", "",
+def table3_markdown(ours, flight, with_paper=True, aircraft=None, source=None):
+    """The Markdown of Table 3: side by side with the paper's, then ζ and ωn of ours.
+
+    ``aircraft`` (its file's ``name``) goes into the title; ``source`` is the linear-model file
+    the roots come from (default ``results/linear/{flight}.nc``, the Bo-105's results root).
+    """
+    source = source or f"results/linear/{flight}.nc"
+    of = f", {aircraft}" if aircraft else ""
+    lines = [f"# Table 3: system eigenvalues [rad/s], flight `{flight}`{of}", "",
              "One entry per conjugate pair (a ± bi), each column sorted by modulus. Ours from "
-             "`results/linear/" + f"{flight}.nc`" + "; heading and position roots (zero) left out.",
+             f"`{source}`; heading and position roots (zero) left out.",
              ""]
     if with_paper:
         lines += ["The paper does not state its flight condition nor publish its blade data; "
@@ -109,7 +115,7 @@ def table3_markdown(ours, flight, with_paper=True):
     return "\n".join(lines) + "\n"
 
 
-def write_table3(linear_ds, csv_path, md_path, with_paper=True):
+def write_table3(linear_ds, csv_path, md_path, with_paper=True, aircraft=None, source=None):
     """Table 3: our roots in the paper's four columns, the paper's beside them.
 
     Parameters
@@ -121,6 +127,9 @@ def write_table3(linear_ds, csv_path, md_path, with_paper=True):
         column sorted by |s|, the paper's printed values where given.
     with_paper : bool
         Put the paper's roots beside ours (at the paper's flight condition only).
+    aircraft, source : str, optional
+        The aircraft's name and the linear-model file's path, for the Markdown's title and
+        source line (:func:`table3_markdown`).
 
     Returns
     -------
@@ -130,7 +139,8 @@ def write_table3(linear_ds, csv_path, md_path, with_paper=True):
     ours = eigen_table(linear_ds)
     df = table3_rows(ours, with_paper)
     write_text(csv_path, df.to_csv(index=False))
-    write_text(md_path, table3_markdown(ours, linear_ds.attrs.get("flight", "?"), with_paper))
+    write_text(md_path, table3_markdown(ours, linear_ds.attrs.get("flight", "?"), with_paper,
+                                        aircraft, None if source is None else str(source)))
     return df
 
 
@@ -156,7 +166,7 @@ def _map_panel(ax, linear_ds, with_paper, zoom):
         ax.set_title("all roots (flap, inflow, rigid body)")
 
 
-def build_eigenvalue_figure(linear_ds, with_paper=True):
+def build_eigenvalue_figure(linear_ds, with_paper=True, aircraft="Bo-105 (Padfield set)"):
     """Complex plane [rad/s]: every model's roots, the paper's overlaid; left all roots, right
     the rigid-body region.
 
@@ -171,12 +181,15 @@ def build_eigenvalue_figure(linear_ds, with_paper=True):
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=4, frameon=False)
     note = " (paper: flight condition not stated)" if with_paper else ""
-    fig.suptitle(f"Eigenvalues at flight `{linear_ds.attrs.get('flight', '?')}`, Bo-105 "
-                 f"(Padfield set){note}")
+    fig.suptitle(f"Eigenvalues at flight `{linear_ds.attrs.get('flight', '?')}`, {aircraft}"
+                 f"{note}")
     fig.tight_layout(rect=(0, 0.12 if with_paper else 0.07, 1, 1))
     return fig
 
 
-def eigenvalue_figure(linear_ds, path, with_paper=True):
-    """Write :func:`build_eigenvalue_figure` to ``path`` atomically; return the path."""
-    return save_figure(build_eigenvalue_figure(linear_ds, with_paper), path)
+def eigenvalue_figure(linear_ds, path, with_paper=True, aircraft="Bo-105 (Padfield set)"):
+    """Write :func:`build_eigenvalue_figure` to ``path`` atomically; return the path.
+
+    ``aircraft``: the name in the title (the rule passes the aircraft file's ``name``).
+    """
+    return save_figure(build_eigenvalue_figure(linear_ds, with_paper, aircraft), path)

@@ -2,11 +2,14 @@
 # eigenvalue maps; and the configuration used, for the HTML report.
 import yaml
 
+from rotorstudy.aircraft import load_aircraft
 from rotorstudy.report.common import write_text
 
 TABLE_FLIGHT = config.get("linearize", {}).get("table_flight")
 # the paper's printed roots are its aircraft's (the Bo-105): beside ours only when configured
 PAPER_ROOTS = config.get("linearize", {}).get("paper_roots", True)
+# the aircraft's own name (its file's `name`) in the tables' and figures' titles
+AIRCRAFT_NAME = load_aircraft(config["aircraft"]).name
 
 
 rule table3:
@@ -20,6 +23,7 @@ rule table3:
     params:
         with_paper=lambda wildcards: PAPER_ROOTS and wildcards.flight == TABLE_FLIGHT,
         config=lambda wildcards: linear_slice(config, wildcards.flight),
+        aircraft=AIRCRAFT_NAME,
     threads: 1
     resources:
         mem_mb=1000,
@@ -55,6 +59,7 @@ rule eigenvalue_figure:
     params:
         with_paper=lambda wildcards: PAPER_ROOTS and wildcards.flight == TABLE_FLIGHT,
         config=lambda wildcards: linear_slice(config, wildcards.flight),
+        aircraft=AIRCRAFT_NAME,
     threads: 1
     resources:
         mem_mb=1000,

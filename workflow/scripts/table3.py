@@ -8,4 +8,5 @@ setup_logging(sm.log[0])
 # checked: the linear model of this flight, written with its linear slice (params.config)
 ds = inputs.read_linear(sm.input[0], sm.wildcards.flight, "M2", sm.params.config,
                         extra_vars=[v for v, _ in eigenvalues.TABLE3_COLUMNS.values()])
-eigenvalues.write_table3(ds, sm.output.csv, sm.output.md, with_paper=sm.params.with_paper)
+eigenvalues.write_table3(ds, sm.output.csv, sm.output.md, with_paper=sm.params.with_paper,
+                         aircraft=sm.params.aircraft, source=sm.input[0])
