@@ -143,8 +143,41 @@ def test_the_table_has_a_row_per_solution_with_the_files_values(solutions, tmp_p
     assert second["verdict"] == NOT_ASSESSED and np.isnan(second["h_share_desired"])
     text = md.read_text()
     assert "| M1 | NS100-NI4 |" in text and "**not assessed**" in text and "**no**" in text
+    assert "good enough (≤ 0.5° RMS)" in text and "not judged: no M4 on NS100-NI4" in text
+    assert first["J"] == pytest.approx(float(good.attrs["cost"]))
     assert csv.read_text().splitlines()[0].startswith("maneuver,model,ns,ni,start,converged")
     assert (tmp_path / "p.png").stat().st_size > 10000
+
+
+def _as_model(ds, model, shift_deg=0.0, control="delta_1s", cost=None):
+    """A copy of ``ds`` relabelled ``model``, one control shifted by ``shift_deg`` throughout."""
+    out = ds.copy(deep=True)
+    out.attrs["model"] = model
+    if cost is not None:
+        out.attrs["cost"] = cost
+    u = out["u"].values
+    u[:, list(out["control"].values).index(control)] += np.radians(shift_deg)
+    return out
+
+
+def test_which_model_is_good_enough_is_judged_against_m4_on_the_same_grid(solutions):
+    """A constant offset c of one control has an RMS difference of exactly c: 0.3 deg is
+    within the map's 0.5 deg, 0.7 deg outside; the cost's relative difference is J/J_M4 - 1."""
+    good, bad, _ = solutions
+    j = float(good.attrs["cost"])
+    m4 = _as_model(good, "M4")
+    near = _as_model(good, "M1", 0.3, cost=1.1 * j)
+    far = _as_model(good, "M2", -0.7, control="delta_tr")
+    rows = mr.model_adequacy([near, far, m4, bad])
+    assert [r["adequacy"] for r in rows] == ["within", "outside", "reference", "not converged"]
+    assert rows[0]["control_rms_vs_reference"] == pytest.approx(0.3, rel=1e-9)
+    assert rows[1]["control_rms_vs_reference"] == pytest.approx(0.7, rel=1e-9)
+    assert rows[0]["cost_vs_reference"] == pytest.approx(0.1, rel=1e-9)
+    assert rows[0]["reference"] == "M4-NS100-NI4"
+    # no reference on its grid, or one that did not converge: not judged, never "within"
+    assert mr.model_adequacy([near])[0]["adequacy"] == "not judged: no M4 on NS100-NI4"
+    failed = _as_model(bad, "M4")
+    assert mr.model_adequacy([near, failed])[0]["adequacy"] == "not judged: M4 not converged"
 
 
 def test_the_figures_mark_a_solution_that_did_not_converge(solutions):

@@ -15,7 +15,10 @@ the run plan (:func:`plan_maneuver_reports`), never listed by hand:
   (:func:`write_performance_table`): a row per solution (model, grid, start, converged, verdict,
   per output the shares of the window inside the bands, the final and largest errors, the
   settle times) read from the solution files' ``performance_*`` attributes
-  (:func:`rotorstudy.solution.performance_attrs`, written by the solve stage).
+  (:func:`rotorstudy.solution.performance_attrs`, written by the solve stage); and, per
+  solution, whether its model is good enough for this manoeuvre by the model-selection map's
+  criterion (:func:`model_adequacy`): against M4 on the same grid, the largest RMS difference of
+  the four controls and the cost's relative difference.
 
 A solution that did not converge is drawn grey and dashed, its legend label "(not converged:
 REASON)" (:func:`.common.solution_label`); it does not set the axis limits when a converged one
@@ -39,11 +42,13 @@ from .common import (
     new_figure, no_data, save_figure, solution_label, write_text,
 )
 from .series import PLOT_UNITS, axis_label, plotted_series, si_unit
+from .sweep_metrics import difference_metrics
 
 log = logging.getLogger(__name__)
 
 __all__ = ["CONTROLS", "MANEUVER_FIGURE_DIR", "PERFORMANCE_FIGURE_DIR", "PERFORMANCE_TABLE",
            "RATES", "ATTITUDES", "ManeuverReport", "draw_overview", "draw_performance",
+           "model_adequacy",
            "overview", "performance_figure", "performance_rows", "plan_maneuver_reports",
            "write_performance_table"]
 
@@ -52,6 +57,13 @@ MANEUVER_FIGURE_DIR = "maneuvers"
 PERFORMANCE_FIGURE_DIR = "performance"
 #: table stem under ``results/tables/`` (``.csv`` and ``.md``)
 PERFORMANCE_TABLE = "performance_{maneuver}"
+#: Which model is good enough (:func:`model_adequacy`): the reference model, and the largest
+#: RMS difference of any control to its solution [deg]. Assumption: the model-selection map's
+#: criterion and its default (config ``sweeps.NAME.tolerance.control_rms_deg: 0.5``), so that a
+#: library manoeuvre's answer reads as the map's: the optimal controls, which the paper shows
+#: differ with fidelity while the tracked outputs agree, judged against the highest fidelity.
+ADEQUACY_REFERENCE = "M4"
+ADEQUACY_CONTROL_RMS_DEG = 0.5
 
 CONTROLS = CONTROL_NAMES
 ATTITUDES = ("phi", "theta", "psi")
@@ -397,6 +409,49 @@ def _columns(perf):
     return cols
 
 
+def model_adequacy(datasets, reference=ADEQUACY_REFERENCE,
+                   tolerance_deg=ADEQUACY_CONTROL_RMS_DEG):
+    """Whether each solution's model is good enough for its manoeuvre, by the map's criterion.
+
+    Each solution is compared with the ``reference`` model's solution on the same grid (NS, NI):
+    good enough ("within") when both converged and every control's RMS difference over the
+    horizon is at most ``tolerance_deg`` (:func:`.sweep_metrics.difference_metrics`).
+
+    Returns
+    -------
+    list of dict
+        Per dataset, in order: ``reference`` (its label, or None), ``cost_vs_reference`` (J / J_ref
+        - 1), ``control_rms_vs_reference`` [deg] (the largest of the four), and ``adequacy``:
+        ``reference`` (the reference itself), ``within``, ``outside``, ``not judged: …`` (no
+        converged reference on its grid) or ``not converged``.
+    """
+    datasets = load_all(datasets)
+    refs = {(attr(ds, "ns"), attr(ds, "ni")): ds for ds in datasets
+            if attr(ds, "model") == reference}
+    out = []
+    for ds in datasets:
+        grid = (attr(ds, "ns"), attr(ds, "ni"))
+        ref = refs.get(grid)
+        row = {"reference": None, "cost_vs_reference": np.nan,
+               "control_rms_vs_reference": np.nan}
+        if attr(ds, "model") == reference:
+            row["adequacy"] = "reference" if is_converged(ds) else "not converged"
+        elif not is_converged(ds):
+            row["adequacy"] = "not converged"
+        elif ref is None:
+            row["adequacy"] = f"not judged: no {reference} on NS{grid[0]}-NI{grid[1]}"
+        elif not is_converged(ref):
+            row["adequacy"] = f"not judged: {reference} not converged"
+        else:
+            rms = float(np.max(difference_metrics(ds, ref)["control_rms"]))
+            row.update(reference=f"{reference}-NS{grid[0]}-NI{grid[1]}",
+                       cost_vs_reference=float(attr(ds, "cost")) / float(attr(ref, "cost")) - 1,
+                       control_rms_vs_reference=rms,
+                       adequacy="within" if rms <= tolerance_deg else "outside")
+        out.append(row)
+    return out
+
+
 def performance_rows(datasets, spec):
     """The table's rows, one per solution (:data:`pandas.DataFrame`).
 
@@ -407,11 +462,13 @@ def performance_rows(datasets, spec):
     the band), ``NAME_final_error`` (value − target at the window's end), ``NAME_max_error``,
     in the output's config unit, and ``settle_time_desired`` / ``_adequate`` [s] (when every
     final band is reached for good; NaN: never). Values are the files' ``performance_*``
-    attributes.
+    attributes. Then the cost ``J`` [s] and :func:`model_adequacy`'s ``reference``,
+    ``cost_vs_reference``, ``control_rms_vs_reference`` [deg] and ``adequacy``.
     """
     perf = spec.performance
     rows = []
-    for ds in load_all(datasets):
+    datasets = load_all(datasets)
+    for ds, adequacy in zip(datasets, model_adequacy(datasets)):
         verdict = _verdict(ds)
         assessed = verdict != NOT_ASSESSED and verdict != "not recorded"
         row = {"maneuver": spec.name, "model": attr(ds, "model"), "ns": attr(ds, "ns"),
@@ -424,6 +481,8 @@ def performance_rows(datasets, spec):
         for col, suffix, _ in _columns(perf):
             value = attr(ds, f"performance_{suffix}") if assessed else None
             row[col] = np.nan if value is None else float(value)
+        row["J"] = float(attr(ds, "cost"))
+        row.update(adequacy)
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -438,7 +497,10 @@ def performance_markdown(df, spec):
     """The Markdown of :func:`performance_rows`."""
     perf = spec.performance
     cols = _columns(perf)
-    head = ["model", "grid", "start", "converged", "verdict"] + [h for _, _, h in cols]
+    head = (["model", "grid", "start", "converged", "verdict"] + [h for _, _, h in cols]
+            + ["J [s]", f"J against {ADEQUACY_REFERENCE}",
+               f"control RMS difference to {ADEQUACY_REFERENCE} [deg]",
+               f"good enough (≤ {ADEQUACY_CONTROL_RMS_DEG:g}° RMS)"])
     bounds = []
     for b in perf.outputs:
         unit = b.unit.replace(" s-1", "/s")
@@ -454,7 +516,10 @@ def performance_markdown(df, spec):
              f"is inside it for at least {perf.share:g} of the window. Bounds (desired / "
              f"adequate): {'; '.join(bounds)}.{limit} Verdict: desired when every desired "
              "criterion holds, else adequate when every adequate one does, else inadequate "
-             "(rotorstudy.performance). A solution that did not converge is not assessed.", "",
+             "(rotorstudy.performance). A solution that did not converge is not assessed. "
+             f"Good enough: the model-selection map's criterion, every control within "
+             f"{ADEQUACY_CONTROL_RMS_DEG:g}° RMS of {ADEQUACY_REFERENCE}'s solution on the same "
+             "grid, both converged.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for row in df.to_dict("records"):
         conv = "yes" if row["converged"] else f"**no** ({row['reason'] or 'reason not recorded'})"
@@ -463,6 +528,10 @@ def performance_markdown(df, spec):
         for col, _, _ in cols:
             fmt = ".3f" if "_share_" in col else ".3g"
             cells.append(_cell(row[col], fmt))
+        rel = row["cost_vs_reference"]
+        cells += [_cell(row["J"], ".6g"),
+                  "–" if not np.isfinite(rel) else f"{100 * rel:+.2f} %",
+                  _cell(row["control_rms_vs_reference"], ".3g"), str(row["adequacy"])]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
