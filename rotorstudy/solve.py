@@ -22,7 +22,9 @@ reached (``retry``) and what to try next in its ``message``.
 
 A sweep point's warm start may come from a solve that did not converge (its iterate may be any
 garbage, or NaN where its integration blew up): it is not used, the point starts impulsively
-and the file says so (``start_planned``, ``start_note``); a source at another horizon (a
+and the file says so (``start_planned``, ``start_note``). A grid's or a study's planned start
+that did not converge is used as it is (its last iterate, finite: the inputs check refuses
+NaN), and ``start_note`` says so too. A source at another horizon (a
 ``duration`` sweep's neighbour) is stretched in time onto the new one first
 (:func:`stretched_warm_start`).
 """
@@ -354,6 +356,14 @@ def _usable_warm(run, inputs):
                 f"({warm.attrs.get('reason', 'reason not recorded')}): started impulsively")
         log.warning("%s", note)
         return None, "impulsive", dict(attrs, start_note=note)
+    if not is_converged(warm):
+        # a grid or study start (no fallback): the plan asked for this source, so its last
+        # iterate is used (the inputs check has refused a non-finite one), and the file says so
+        note = (f"the start {run.start.label} did not converge "
+                f"({warm.attrs.get('reason', 'reason not recorded')}): its last iterate was "
+                "used as the start")
+        log.warning("%s", note)
+        attrs = dict(attrs, start_note=note)
     t_final = run.maneuver.t_final
     if abs(float(warm["time"].values[-1]) - t_final) > 1e-9:
         problem = build_problem(run.maneuver, run.model, inputs.linear, run.solver,

@@ -116,6 +116,23 @@ def test_warm_start_from_file_and_m1_to_m2(bobup_m1, hover_lin, tmp_path):
     assert m2.attrs["cost"] == pytest.approx(cold.attrs["cost"], rel=1e-8)
 
 
+def test_a_planned_start_that_did_not_converge_is_used_and_noted(bobup_m1, hover_lin):
+    """A grid's warm start from a source that did not converge (a finite last iterate): the
+    solve uses it as planned, and the file says the source did not converge; a converged
+    source leaves no note."""
+    bad = solve_planned(CI, "bobup", "M1", 40, 4, hover_lin, max_iterations=1)
+    assert bad.attrs["converged"] == 0
+    ds = solve_planned(CI, "bobup", "M1", 60, 4, hover_lin, start="warm:M1-NS40-NI4",
+                       warm=bad)
+    assert ds.attrs["start"] == "warm:M1-NS40-NI4.nc" and ds.attrs["converged"] == 1
+    note = ds.attrs["start_note"]
+    assert "warm:M1-NS40-NI4.nc did not converge (too many iterations)" in note
+    assert "last iterate was used" in note
+    good = solve_planned(CI, "bobup", "M1", 60, 4, hover_lin, start="warm:M1-NS40-NI4",
+                         warm=bobup_m1)
+    assert "start_note" not in good.attrs
+
+
 def test_models_and_starts_checked(hover_lin, bobup_m1):
     run = planned_run(CI, "bobup", "M1", 10, 2)
     with pytest.raises(ValueError, match="model"):
