@@ -266,3 +266,29 @@ def test_overlay_takes_the_helisim_trims_and_leaves_the_papers_roots_out():
     assert lynx["validation"]["trim_reference"].endswith("helisim_lynx_trim.yaml")
     assert lynx["linearize"]["paper_roots"] is False and study["linearize"]["paper_roots"] is True
     assert lynx["validation"]["variants"] == study["validation"]["variants"]   # no Lynx switch
+
+
+def test_a_validation_speed_the_reference_lacks_is_refused_before_any_work(tmp_path):
+    """validation.speeds_kt asks 60 kt of a reference without it: refused by the configuration
+    check, naming the key, the value and the reference's speeds (it used to pass, and the
+    validation stage had nothing to compare at 60 kt)."""
+    from rotorstudy.config import validate_config
+    from rotorstudy.errors import ConfigError
+    from conftest import study_config
+
+    data = yaml.safe_load(REFERENCE.read_text())
+    data["speeds_kt"] = [s for s in data["speeds_kt"] if s != 60]
+    for block in ("A", "B"):
+        del data[block][60]
+    short = tmp_path / "no60.yaml"
+    short.write_text(yaml.safe_dump(data))
+    cfg = study_config("lynx.yaml")
+    cfg["aircraft"] = str(LYNX)
+    cfg["validation"] = dict(cfg["validation"], reference=str(short),
+                             trim_reference=str(TRIMS), speeds_kt=[0, 20, 60],
+                             derivative_speeds_kt=[0, 20])
+    with pytest.raises(ConfigError, match=r"validation\.speeds_kt\[2\]: got 60; allowed: one "
+                                          r"of the reference's speeds_kt \(0, 20, 40, 80"):
+        validate_config(cfg, base_dir=ROOT)
+    cfg["validation"]["speeds_kt"] = [0, 20, 40]
+    validate_config(cfg, base_dir=ROOT)

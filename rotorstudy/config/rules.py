@@ -274,13 +274,24 @@ def _variant_problems(variants, data):
 
 def reference_files(ctx):
     """The validation stage's reference files are readable and in their layout
-    (:mod:`rotorstudy.config.references`)."""
+    (:mod:`rotorstudy.config.references`), and the published model has every speed of
+    ``validation.speeds_kt`` (a speed it lacks has nothing to be validated against)."""
     problems = []
+    val = ctx.cfg.get("validation", {})
     for key in ("reference", "trim_reference"):
-        value = ctx.cfg.get("validation", {}).get(key)
+        value = val.get(key)
         path = None if value is None else _resolve(ctx.base_dir, value)
-        if path is not None and _is_file(path):        # else reported by input_files
-            problems += reference_file_problems(path, key, f"validation.{key}[{value}]")[1]
+        if path is None or not _is_file(path):         # reported by input_files
+            continue
+        data, found = reference_file_problems(path, key, f"validation.{key}[{value}]")
+        problems += found
+        if key == "reference" and data is not None and not found:
+            published = [float(v) for v in data["speeds_kt"]]
+            problems += [problem(f"validation.speeds_kt[{i}]", speed, "one of the reference's "
+                                 f"speeds_kt ({', '.join(f'{v:g}' for v in published)}, "
+                                 f"validation.reference[{value}])")
+                         for i, speed in enumerate(val.get("speeds_kt", []))
+                         if not any(abs(float(speed) - v) < 1e-9 for v in published)]
     return problems
 
 
