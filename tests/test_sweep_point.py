@@ -128,3 +128,27 @@ def test_a_warm_start_file_must_be_the_planned_sweep_solve(runs, hover_lin, tmp_
     io.write_dataset(m1, source.output, config=other.provenance, maneuver="bobup", model="M1")
     with pytest.raises(InputFileError, match=r"M1-10\.nc: written with config hash"):
         inputs.read_solve_inputs(target)
+
+
+def test_a_sweep_runs_over_a_library_manoeuvre_as_over_the_papers(hover_lin):
+    """The library's hover turn (type outputs, its amplitude a scale) swept like the paper's:
+    at scale 1 the point is the study's own solve; at 0.5 the linear model's control
+    perturbations are half of those at 1 (a linear-quadratic problem from trim is linear in its
+    targets; the cost's exact yaw rate, a function of the attitudes, makes it nearly so)."""
+    cfg = copy.deepcopy(CI)
+    cfg.pop("select")
+    cfg["sweeps"] = {"turn_scale": {
+        "maneuver": "hover_turn", "parameter": "amplitude", "values": [0.5, 1.0],
+        "models": ["M1"], "reference": "M1", "ns": 200, "ni": 4,
+        "tolerance": {"control_rms_deg": 0.5}}}
+    runs = plan(validate_config(cfg, base_dir=ROOT))
+    half, full = (solve.run(runs[f"sweeps/turn_scale/M1-{v}"], SolveInputs(hover_lin))
+                  for v in ("0.5", "1"))
+    own = solve_planned(CI, "hover_turn", "M1", 200, 4, hover_lin)
+    assert half.attrs["converged"] == full.attrs["converged"] == own.attrs["converged"] == 1
+    assert full.attrs["cost"] == pytest.approx(own.attrs["cost"], rel=1e-8)
+    du_half = half["u"].values - half["u_trim"].values
+    du_full = full["u"].values - full["u_trim"].values
+    scale = np.abs(du_full).max()
+    np.testing.assert_allclose(du_half, 0.5 * du_full, rtol=0, atol=0.005 * scale)   # 0.0007 here
+    assert not np.allclose(du_half, du_full, rtol=0, atol=0.1 * scale)
