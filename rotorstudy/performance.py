@@ -25,7 +25,10 @@ The criteria, per output and level (``desired``, ``adequate``):
     ``|value − target|`` at the end of the window must be inside the band;
 ``time_limit``
     (one per manoeuvre) by this time every output with a ``final`` band must be inside that
-    band and stay inside it to the end of the window.
+    band around its **final** target (the target at the window's end: the point to hover over,
+    the speed to hold) and stay inside it to the end of the window. Around the final target,
+    not the moving one: a trajectory that tracks a moving target exactly is still far from the
+    end point until it gets there, as ADS-33's "achieve a stabilized hover within N s" reads.
 
 The verdict is ``desired`` when every desired criterion holds, else ``adequate`` when every
 adequate one holds, else ``inadequate``: ADS-33E-PRF's desired / adequate performance standards
@@ -480,8 +483,9 @@ class OutputResult:
     max_error : float
         Largest ``|value − target|`` in the window [unit].
     entry_time : Levels or None
-        Time from which the output stays inside its desired / adequate final band to the end of
-        the window [s]; NaN if it is outside at the end (None without a final band).
+        Time from which the output stays inside its desired / adequate final band around the
+        final target (the target at the window's end) to the end of the window [s]; NaN if it
+        is outside at the end (None without a final band).
     """
 
     name: str
@@ -621,8 +625,9 @@ def _as_time(time, window):
     return t, (max(window[0], t[0]), min(window[1], t[-1]))
 
 
-def _output_result(bounds, t, e):
-    """The :class:`OutputResult` of one output from its error ``e`` [SI] on ``t``."""
+def _output_result(bounds, t, e, e_final):
+    """The :class:`OutputResult` of one output from its error ``e`` [SI] on ``t`` and its
+    distance ``e_final`` to the final target (the final band's entry)."""
     duration = float(t[-1] - t[0])
     s = bounds.scale
     share = entry = None
@@ -630,7 +635,7 @@ def _output_result(bounds, t, e):
         share = Levels(*(_inside_time(t, e, bounds.band.get(lv) * s) / duration
                          for lv in LEVELS))
     if bounds.final is not None:
-        entry = Levels(*(_entry_time(t, e, bounds.final.get(lv) * s) for lv in LEVELS))
+        entry = Levels(*(_entry_time(t, e_final, bounds.final.get(lv) * s) for lv in LEVELS))
     return OutputResult(bounds.name, bounds.unit, share, float(e[-1] / s),
                         float(np.max(np.abs(e)) / s), entry)
 
@@ -685,10 +690,12 @@ def assess(time, values, targets, spec):
     t_all, window = _as_time(time, spec.window)
     results = []
     for bounds in spec.outputs:
-        err = (_as_series(t_all, values, bounds.name, "values")
-               - _as_series(t_all, targets, bounds.name, "targets"))
-        t, e = _in_window(t_all, err, window)
-        results.append(_output_result(bounds, t, e))
+        value = _as_series(t_all, values, bounds.name, "values")
+        target = _as_series(t_all, targets, bounds.name, "targets")
+        t, e = _in_window(t_all, value - target, window)
+        _, v = _in_window(t_all, value, window)
+        _, g = _in_window(t_all, target, window)
+        results.append(_output_result(bounds, t, e, v - g[-1]))
     with_final = [r.entry_time for r in results if r.entry_time is not None]
     settle = None
     if with_final:

@@ -124,6 +124,27 @@ def test_a_time_limit_missed_by_a_known_margin():
                "x_E").verdict == "inadequate"
 
 
+def test_the_time_limit_is_measured_to_the_final_target_not_the_moving_one():
+    """A reposition tracked exactly: the target ramps from 0 to 10 m on [0, 5] s and the value
+    follows it with no error. It is within the 1 m final band of the end point (10 m) from
+    4.5 s, within 2 m from 4 s, not from the start (the error to the moving target is zero
+    throughout); a value lagging the target by 1 s enters at 5.5 s and 5 s."""
+    t = np.linspace(0.0, 10.0, 101)
+    target = np.clip(2.0 * t, 0.0, 10.0)
+    spec = spec_of({"y_N": {"final": levels(1.0, 2.0)}}, time_limit=levels(5.0, 6.0))
+    exact = assess(t, {"y_N": target}, {"y_N": target}, spec)
+    (y,) = exact.outputs
+    assert y.final_error == 0.0 and y.max_error == 0.0
+    assert y.entry_time.desired == pytest.approx(4.5, abs=1e-12)
+    assert y.entry_time.adequate == pytest.approx(4.0, abs=1e-12)
+    assert exact.settle_time.desired == pytest.approx(4.5, abs=1e-12)
+    assert exact.verdict == "desired"
+    late = assess(t, {"y_N": np.clip(2.0 * (t - 1.0), 0.0, 10.0)}, {"y_N": target}, spec)
+    assert late.outputs[0].entry_time.desired == pytest.approx(5.5, abs=1e-12)
+    assert late.outputs[0].entry_time.adequate == pytest.approx(5.0, abs=1e-12)
+    assert late.verdict == "adequate"                 # 0.5 s past the desired 5 s, inside 6 s
+
+
 def test_entry_for_good_is_the_last_entry():
     # inside from 1 s to 3 s, out again until 6 s, inside from 7 s: it enters for good at 7 s
     t = np.array([0.0, 1.0, 3.0, 4.0, 6.0, 7.0, 10.0])
