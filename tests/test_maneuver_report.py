@@ -144,7 +144,7 @@ def test_the_table_has_a_row_per_solution_with_the_files_values(solutions, tmp_p
     text = md.read_text()
     assert "| M1 | NS100-NI4 |" in text and "**not assessed**" in text and "**no**" in text
     assert "good enough (≤ 0.5° RMS)" in text and "not judged: no M4 on NS100-NI4" in text
-    assert first["J"] == pytest.approx(float(good.attrs["cost"]))
+    assert first["J"] == pytest.approx(float(good.attrs["cost"])) and np.isnan(second["J"])
     assert csv.read_text().splitlines()[0].startswith("maneuver,model,ns,ni,start,converged")
     assert (tmp_path / "p.png").stat().st_size > 10000
 

@@ -462,8 +462,8 @@ def performance_rows(datasets, spec):
     the band), ``NAME_final_error`` (value − target at the window's end), ``NAME_max_error``,
     in the output's config unit, and ``settle_time_desired`` / ``_adequate`` [s] (when every
     final band is reached for good; NaN: never). Values are the files' ``performance_*``
-    attributes. Then the cost ``J`` [s] and :func:`model_adequacy`'s ``reference``,
-    ``cost_vs_reference``, ``control_rms_vs_reference`` [deg] and ``adequacy``.
+    attributes. Then the cost ``J`` [s] (NaN if not converged) and :func:`model_adequacy`'s
+    ``reference``, ``cost_vs_reference``, ``control_rms_vs_reference`` [deg] and ``adequacy``.
     """
     perf = spec.performance
     rows = []
@@ -481,7 +481,8 @@ def performance_rows(datasets, spec):
         for col, suffix, _ in _columns(perf):
             value = attr(ds, f"performance_{suffix}") if assessed else None
             row[col] = np.nan if value is None else float(value)
-        row["J"] = float(attr(ds, "cost"))
+        # a last iterate's cost is not a result: NaN unless converged
+        row["J"] = float(attr(ds, "cost")) if is_converged(ds) else np.nan
         row.update(adequacy)
         rows.append(row)
     return pd.DataFrame(rows)
