@@ -54,8 +54,9 @@ properties:
     maximum: 1
   time_limit:
     description: >-
-      time by which every output with a final band is inside it and stays inside, per level
-      (inside the window; adequate not earlier than desired) [s]
+      time by which every output with a final band is inside it around its final target (the
+      target at the window's end) and stays inside, per level (inside the window; adequate not
+      earlier than desired) [s]
     type: object
     additionalProperties: false
     required: [desired, adequate]
