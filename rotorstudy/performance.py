@@ -692,10 +692,9 @@ def assess(time, values, targets, spec):
     for bounds in spec.outputs:
         value = _as_series(t_all, values, bounds.name, "values")
         target = _as_series(t_all, targets, bounds.name, "targets")
-        t, e = _in_window(t_all, value - target, window)
-        _, v = _in_window(t_all, value, window)
+        t, v = _in_window(t_all, value, window)
         _, g = _in_window(t_all, target, window)
-        results.append(_output_result(bounds, t, e, v - g[-1]))
+        results.append(_output_result(bounds, t, v - g, v - g[-1]))
     with_final = [r.entry_time for r in results if r.entry_time is not None]
     settle = None
     if with_final:

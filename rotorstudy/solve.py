@@ -273,9 +273,9 @@ def _continuation(run, inputs, warm, label, steps, threads):
 
     Returns
     -------
-    (xarray.Dataset, list of (float, int, int))
-        The last solve's dataset (at full amplitude only if every step converged) and the steps
-        done: ``(fraction, iterations, converged)``.
+    xarray.Dataset
+        The last solve's dataset (at full amplitude only if every step converged), the steps
+        done in its ``continuation`` attributes.
     """
     src, prev, done, ds = warm, 1.0, [], None
     older = None                        # (solution, fraction) of the step before the last
@@ -306,7 +306,7 @@ def _continuation(run, inputs, warm, label, steps, threads):
         ds.attrs["converged"] = 0
         ds.attrs["message"] = (f"continuation stopped at amplitude fraction {done[-1][0]:g}: "
                                + str(ds.attrs["message"]))
-    return ds, done
+    return ds
 
 
 def _fractions(fractions):
@@ -328,7 +328,7 @@ def _attempt(run, inputs, warm, label, steps, threads):
         return solve_maneuver(run.maneuver, run.model, run.ns, run.ni, inputs.linear,
                               run.solver, inputs.aircraft, warm=warm, start_label=label,
                               threads=threads, trim_ds=inputs.trim), path
-    ds, _ = _continuation(run, inputs, warm, label, steps, threads)
+    ds = _continuation(run, inputs, warm, label, steps, threads)
     return ds, f"{path} + continuation {_fractions(steps)}"
 
 
@@ -412,11 +412,11 @@ def run(run, inputs, threads=None, continuation=None):
     tried = [path]
     if not ds.attrs["converged"] and retry and retry != steps:
         # the retry acts on a failure only: a solve that converges at once is never touched
+        solver = run.solver.for_retry()
         log.warning("%s did not converge from %s (%s: %s); retrying through amplitude "
                     "fractions %s (%s blocks)", run.name, path, ds.attrs["reason"],
-                    ds.attrs["message"], _fractions(retry), run.solver.for_retry().jacobian)
-        again = run if run.solver.for_retry() is run.solver else dataclasses.replace(
-            run, solver=run.solver.for_retry())
+                    ds.attrs["message"], _fractions(retry), solver.jacobian)
+        again = run if solver is run.solver else dataclasses.replace(run, solver=solver)
         second, second_path = _attempt(again, inputs, warm, label, retry, threads)
         if again is not run:
             second_path += f" ({again.solver.jacobian} blocks)"

@@ -35,9 +35,8 @@ from pathlib import PurePosixPath
 
 from rotorstudy.config.options import SolverOptions
 from rotorstudy.config.slices import config_hash, file_digest, linear_slice, trim_slice
-from rotorstudy.errors import ConfigError
+from rotorstudy.errors import ConfigError, plain
 from rotorstudy.maneuvers import maneuver_from_config
-from rotorstudy.maneuvers.checks import plain
 
 __all__ = ["FileRef", "Paths", "Plan", "RUN_KEY", "RUN_STUDIES", "Run", "START_RUN_KEY",
            "START_STUDIES", "SWEEP_RUN_KEY", "Start",

@@ -8,7 +8,7 @@ is one line in the configuration's message form::
     previous one ends (-5.0000004 at breakpoint 3 s, within 1e-06 of the values' scale)
 
 Values are shown as a user typed them: Python numbers and lists, never numpy reprs
-(:func:`plain`).
+(:func:`rotorstudy.errors.plain`).
 """
 from __future__ import annotations
 
@@ -18,9 +18,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from rotorstudy.errors import ConfigError, plain, shown
+from rotorstudy.errors import ConfigError, shown
 
-__all__ = ["CONFIG_SECTION", "Checks", "RELATIVE_TOLERANCE", "num", "plain"]
+__all__ = ["CONFIG_SECTION", "Checks", "RELATIVE_TOLERANCE", "num"]
 
 #: config section the key paths in error messages start with
 CONFIG_SECTION = "maneuvers"

@@ -27,7 +27,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from rotorstudy.maneuvers.checks import Checks, plain
+from rotorstudy.errors import plain
+from rotorstudy.maneuvers.checks import Checks
 from rotorstudy.maneuvers.paper import default_weights
 from rotorstudy.maneuvers.types import BUILTIN_TYPES, MANEUVER_TYPES, TYPES
 from rotorstudy.states import CONTROL_NAMES, REDUCED_NAMES

@@ -166,6 +166,11 @@ def plan_maneuver_reports(plan):
 
 
 # ------------------------------------------------------------------------------- curves
+def _plot_factor(name):
+    """The factor from SI to plot units of reduced state ``name`` (deg for angles)."""
+    return PLOT_UNITS.get(si_unit(name, "x") or "1", ("", 1.0))[1]
+
+
 def _reduced(ds, name, var="reduced"):
     """(time [s], values in plot units) of reduced state ``name`` from ``var`` (``reduced`` or
     ``reduced_target``), None if the file lacks it."""
@@ -174,9 +179,8 @@ def _reduced(ds, name, var="reduced"):
     names = [str(n) for n in ds["reduced_state"].values]
     if name not in names:
         return None
-    factor = PLOT_UNITS.get(si_unit(name, "x") or "1", ("", 1.0))[1]
     return (np.asarray(ds["time"].values, float),
-            np.asarray(ds[var].sel(reduced_state=name).values, float) * factor)
+            np.asarray(ds[var].sel(reduced_state=name).values, float) * _plot_factor(name))
 
 
 def _draw_curves(ax, datasets, styles, keys, curves, label):
@@ -283,9 +287,8 @@ def _error(ds, bounds):
     got, target = _reduced(ds, bounds.name), _reduced(ds, bounds.name, "reduced_target")
     if got is None or target is None:
         return None
-    factor = PLOT_UNITS.get(si_unit(bounds.name, "x") or "1", ("", 1.0))[1]
     # plot units are deg for angles; the bound's unit may be rad (angle_unit: rad)
-    to_bound = 1.0 / (factor * bounds.scale)
+    to_bound = 1.0 / (_plot_factor(bounds.name) * bounds.scale)
     return got[0], (got[1] - target[1]) * to_bound
 
 
