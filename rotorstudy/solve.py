@@ -268,44 +268,82 @@ def _continuation(run, inputs, warm, label, steps, threads):
     """The run through the amplitude fractions ``steps``: the first fraction is solved from the
     start scaled to it, each further one from the last solution scaled to it (states and
     costates scale linearly, the cost quadratically: exact for a linear model), from the third
-    on by the secant through the last two solutions. Stops at the first fraction that does not
-    converge, and reports that step.
+    on by the secant through the last two solutions.
+
+    Step control (``run.solver.halvings``): a step that fails is tried again from the last
+    converged fraction with half the step, at most ``halvings`` times per fraction of
+    ``steps``; after a step converges the step doubles again (never past the next fraction of
+    ``steps``). Why: measured on M4 at NS200-NI4 (the deceleration at 60 kt), the branch of
+    solutions passes points where the shooting Jacobian is singular (its smallest singular
+    value, a flap mode at one time, falls from 1.6e-4 at 0.797 to 8.3e-5 at 0.799; the
+    determinant changes sign between 0.799 and 0.81): a step that ends near such a point
+    stalls (Newton goes to the singular point, residual stuck), a step that ends past it
+    converges. The continuation stops when the halvings of one fraction are used up.
 
     Returns
     -------
     xarray.Dataset
-        The last solve's dataset (at full amplitude only if every step converged), the steps
-        done in its ``continuation`` attributes.
+        The last solve's dataset (at full amplitude only if every step converged). Its
+        ``continuation`` and ``continuation_iterations`` attributes list every step solved, in
+        order, ``continuation_halved`` the fractions whose failure halved the step,
+        ``continuation_path`` the converged ones.
     """
+    halvings = int(run.solver.halvings)
     src, prev, done, ds = warm, 1.0, [], None
     older = None                        # (solution, fraction) of the step before the last
-    for fraction in steps:
-        log.info("continuation: amplitude fraction %g", fraction)
-        # predictor: the last solution scaled to the new fraction (exact for a linear model);
-        # from the third step on, the secant through the last two solutions, which also
-        # carries what does not scale with the amplitude (measured: M4 deceleration at 60 kt,
-        # NS200-NI4, 0.5 -> 1: scaled start residual 66, Newton stalls at 48)
-        secant = None if older is None else (older[0], (fraction - prev) / (prev - older[1]))
-        ds = solve_maneuver(run.maneuver.scaled(fraction), run.model, run.ns, run.ni,
-                            inputs.linear, run.solver, inputs.aircraft, warm=src,
-                            start_label=label, threads=threads, trim_ds=inputs.trim,
-                            start_scale=fraction / prev, secant=secant)
-        done.append((fraction, int(ds.attrs["iterations"]), int(ds.attrs["converged"])))
-        if not ds.attrs["converged"]:
+    reached, stopped = 0.0, False       # the last converged fraction (0: the start)
+    for target in steps:
+        step, failures = target - reached, 0
+        while reached < target:
+            fraction = min(target, reached + step)
+            log.info("continuation: amplitude fraction %g", fraction)
+            # predictor: the last solution scaled to the new fraction (exact for a linear
+            # model); from the third step on, the secant through the last two solutions,
+            # which also carries what does not scale with the amplitude (measured: M4
+            # deceleration at 60 kt, NS200-NI4, 0.5 -> 1: scaled start residual 66, Newton
+            # stalls at 48)
+            secant = None if older is None else (older[0], (fraction - prev) / (prev - older[1]))
+            ds = solve_maneuver(run.maneuver.scaled(fraction), run.model, run.ns, run.ni,
+                                inputs.linear, run.solver, inputs.aircraft, warm=src,
+                                start_label=label, threads=threads, trim_ds=inputs.trim,
+                                start_scale=fraction / prev, secant=secant)
+            ok = bool(ds.attrs["converged"])
+            done.append((fraction, int(ds.attrs["iterations"]), ok))
+            if ok:
+                if src is not warm:
+                    older = (src, prev)
+                src, prev, reached = ds, fraction, fraction
+                # doubled, but not past the fraction aimed at: a halved step must be shorter
+                step = min(2.0 * step, target - reached)
+                continue
+            failures += 1
+            if failures > halvings:
+                stopped = True
+                break
+            step *= 0.5
+            log.warning("continuation: the step to amplitude fraction %g failed (%s); trying "
+                        "%g (step halved, %d of %d)", fraction, ds.attrs["reason"],
+                        reached + step, failures, halvings)
+        if stopped:
             break
-        if src is not warm:
-            older = (src, prev)
-        src, prev = ds, fraction
     ds.attrs["continuation"] = _fractions(f for f, _, _ in done)
     ds.attrs["continuation_iterations"] = " ".join(str(i) for _, i, _ in done)
     ds.attrs["iterations_total"] = int(sum(i for _, i, _ in done))
+    ds.attrs["continuation_path"] = _fractions(f for f, _, ok in done if ok)
+    halved = [f for f, _, ok in done if not ok]
+    if stopped:
+        halved = halved[:-1]            # the last failure stopped the run: it halved nothing
+    if halved:
+        ds.attrs["continuation_halved"] = _fractions(halved)
     # the manoeuvre this dataset solves, as a fraction of the configured one (1 unless the
     # continuation stopped early: then its targets are those of the smaller manoeuvre)
     ds.attrs["amplitude_fraction"] = float(done[-1][0])
-    if done[-1][0] != 1.0 or not done[-1][2]:
+    if stopped:
         ds.attrs["converged"] = 0
-        ds.attrs["message"] = (f"continuation stopped at amplitude fraction {done[-1][0]:g}: "
-                               + str(ds.attrs["message"]))
+        how = (f" (last converged {f'{reached:g}' if reached else 'none'}, the step halved "
+               f"{halvings} times)" if halvings else "")
+        ds.attrs["message"] = (f"continuation stopped at amplitude fraction {done[-1][0]:g}"
+                               f"{how}: " + str(ds.attrs["message"]))
     return ds
 
 
@@ -329,7 +367,8 @@ def _attempt(run, inputs, warm, label, steps, threads):
                               run.solver, inputs.aircraft, warm=warm, start_label=label,
                               threads=threads, trim_ds=inputs.trim), path
     ds = _continuation(run, inputs, warm, label, steps, threads)
-    return ds, f"{path} + continuation {_fractions(steps)}"
+    way = ds.attrs["continuation_path"] if ds.attrs["converged"] else _fractions(steps)
+    return ds, f"{path} + continuation {way}"
 
 
 def _remedy(run, tried):

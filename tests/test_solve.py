@@ -321,3 +321,98 @@ def test_amplitude_continuation_reaches_the_direct_solution(hover_lin, bobup_m1)
     np.testing.assert_allclose(ds.u.values, bobup_m1.u.values, atol=1e-9)
     with pytest.raises(ValueError, match="continuation"):
         solve_planned(cfg, "bobup", "M1", ns, ni, hover_lin, continuation=[1.0, 0.5])
+
+
+class _Scaled:
+    """A manoeuvre stand-in that knows only its amplitude fraction."""
+
+    def __init__(self, fraction=1.0):
+        self.fraction = fraction
+
+    def scaled(self, fraction):
+        return _Scaled(self.fraction * fraction)
+
+
+def _step_control(monkeypatch, halvings):
+    """solve._continuation over 0.25 0.5 0.75 1 with a solve that fails a step longer than 0.2
+    beyond 0.8 or one ending in [0.86, 0.9] (a singular point of the branch there): the calls
+    made."""
+    import types
+
+    import xarray as xr
+
+    calls = []
+
+    def fake(maneuver, model, ns, ni, linear, options, aircraft, warm=None, start_label=None,
+             threads=None, trim_ds=None, start_scale=1.0, secant=None):
+        f = maneuver.fraction
+        last = warm.attrs["fraction"] if "fraction" in warm.attrs else 0.0
+        ok = not (f > 0.8 and f - last > 0.2 or 0.86 <= f <= 0.9)
+        calls.append((f, last, secant[0].attrs.get("fraction") if secant else None))
+        return xr.Dataset(attrs={"converged": int(ok), "iterations": 3 if ok else 7,
+                                 "reason": "converged" if ok else "diverged",
+                                 "message": "ok" if ok else "damping factor below 0.0001",
+                                 **({"fraction": f} if ok else {})})
+
+    monkeypatch.setattr(solve, "solve_maneuver", fake)
+    run = types.SimpleNamespace(maneuver=_Scaled(), model="M4", ns=10, ni=4,
+                                solver=types.SimpleNamespace(halvings=halvings))
+    inputs = types.SimpleNamespace(linear=None, aircraft=None, trim=None)
+    start = xr.Dataset(attrs={"converged": 1})
+    return solve._continuation(run, inputs, start, "warm", [0.25, 0.5, 0.75, 1.0], None), calls
+
+
+def test_continuation_halves_a_failed_step_and_goes_on(monkeypatch):
+    ds, calls = _step_control(monkeypatch, halvings=4)
+    a = ds.attrs
+    assert a["converged"] == 1 and a["amplitude_fraction"] == 1.0
+    assert a["continuation"] == "0.25 0.5 0.75 1 0.875 0.8125 0.9375 1"
+    assert a["continuation_path"] == "0.25 0.5 0.75 0.8125 0.9375 1"
+    assert a["continuation_halved"] == "1 0.875"
+    assert a["continuation_iterations"] == "3 3 3 7 7 3 3 3"
+    assert a["iterations_total"] == 32
+    # every try starts from the last converged solution, the secant through the two before it
+    # (never from a failed solve); after 0.8125 the step doubles (0.0625 -> 0.125)
+    assert [c[1] for c in calls] == [0.0, 0.25, 0.5, 0.75, 0.75, 0.75, 0.8125, 0.9375]
+    assert [c[2] for c in calls][2:] == [0.25, 0.5, 0.5, 0.5, 0.75, 0.8125]
+
+
+def test_continuation_never_retries_the_fraction_that_failed(monkeypatch):
+    """The step doubles after a success only up to the fraction aimed at, so that halving it
+    after a failure gives a shorter step: with every step longer than 0.1 to beyond 0.9 failing,
+    0.75 -> 1 fails, 0.875 converges, 0.875 -> 1 fails, and the next try is 0.9375 (the doubled
+    step 0.25, halved again, would have tried 1 once more)."""
+    import types
+
+    import xarray as xr
+
+    tried = []
+
+    def fake(maneuver, model, ns, ni, linear, options, aircraft, warm=None, **kw):
+        f = maneuver.fraction
+        last = warm.attrs.get("fraction", 0.0)
+        ok = not (f > 0.9 and f - last > 0.1)
+        tried.append(f)
+        return xr.Dataset(attrs={"converged": int(ok), "iterations": 2, "reason": "x",
+                                 "message": "x", **({"fraction": f} if ok else {})})
+
+    monkeypatch.setattr(solve, "solve_maneuver", fake)
+    run = types.SimpleNamespace(maneuver=_Scaled(), model="M4", ns=10, ni=4,
+                                solver=types.SimpleNamespace(halvings=4))
+    ds = solve._continuation(run, types.SimpleNamespace(linear=None, aircraft=None, trim=None),
+                             xr.Dataset(attrs={"converged": 1}), "warm", [0.75, 1.0], None)
+    assert ds.attrs["converged"] == 1
+    assert tried == [0.75, 1.0, 0.875, 1.0, 0.9375, 1.0]
+
+
+def test_continuation_stops_when_its_halvings_are_used_up(monkeypatch):
+    ds, _ = _step_control(monkeypatch, halvings=1)
+    a = ds.attrs
+    assert a["converged"] == 0 and a["amplitude_fraction"] == 0.875
+    assert a["message"] == ("continuation stopped at amplitude fraction 0.875 (last converged "
+                            "0.75, the step halved 1 times): damping factor below 0.0001")
+    assert a["continuation_halved"] == "1" and a["continuation_path"] == "0.25 0.5 0.75"
+    ds, _ = _step_control(monkeypatch, halvings=0)
+    assert ds.attrs["message"] == ("continuation stopped at amplitude fraction 1: damping "
+                                   "factor below 0.0001")
+    assert "continuation_halved" not in ds.attrs

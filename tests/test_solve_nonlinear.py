@@ -99,8 +99,10 @@ def test_m4_start_that_cannot_converge_is_flagged(cfg, hover_linear):
     # the retry ran (default solve.continuation.retry) and failed too: the file keeps the full
     # manoeuvre's attempt, says where the retry stopped and what to try next
     assert a["path"] == "impulsive"
+    # (the step control halved the first step four times, the default solve.continuation.halvings)
     assert a["retry"].startswith("impulsive + continuation 0.25 0.5 0.75 1 (exact blocks): "
-                                 "continuation stopped at amplitude fraction 0.25")
+                                 "continuation stopped at amplitude fraction 0.015625 (last "
+                                 "converged none, the step halved 4 times)")
     assert "try a finer grid (e.g. NS20-NI4), more continuation steps" in a["message"]
     assert "another start" in a["message"]
     np.testing.assert_allclose(ds.target.sel(tracked="h").values.max(), 1.0, rtol=1e-9)

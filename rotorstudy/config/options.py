@@ -52,6 +52,9 @@ class SolverOptions:
         the heading-rate term of the cost, so a scaled problem is no easier (``()`` for them).
     retry_jacobian : str or None
         The segment blocks of the retry's solves (None: the same as the first attempt's).
+    halvings : int
+        Step control of a continuation: how often a failed step is halved per configured
+        fraction (0: a continuation stops at its first failed step).
     """
 
     jacobian: str
@@ -67,6 +70,7 @@ class SolverOptions:
     continuation: tuple = (1.0,)
     retry: tuple = ()
     retry_jacobian: str | None = None
+    halvings: int = 0
 
     @classmethod
     def for_model(cls, solve, model, max_iterations=None, continuation=None):
@@ -108,6 +112,7 @@ class SolverOptions:
             retry=tuple(float(f) for f in cont.get("retry", ())) if nonlinear else (),
             retry_jacobian=(None if not nonlinear or cont.get("retry_jacobian", "same") == "same"
                             else cont["retry_jacobian"]),
+            halvings=int(cont.get("halvings", 0)),
         )
 
     def with_max_iterations(self, value):

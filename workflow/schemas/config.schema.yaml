@@ -38,13 +38,15 @@ $defs:
       manoeuvre solved at once); retry, the fractions a nonlinear solve (M3, M4) goes through
       when it fails from its start (Newton diverged, too many iterations, integration blew up,
       singular Jacobian), from the same start ([]: no retry); retry_jacobian, the blocks of
-      the retry's solves (same: the first attempt's)
+      the retry's solves (same: the first attempt's); halvings, how often a failed step is
+      halved
     type: object
     additionalProperties: false
     properties:
       amplitude: {$ref: "#/$defs/fractions", minItems: 1}
       retry: {$ref: "#/$defs/fractions"}
       retry_jacobian: {enum: [exact, segment_hessian, gauss_newton, fd, same]}
+      halvings: {type: integer, minimum: 0, maximum: 10}
   # Names become parts of file names. What a file name allows (255 bytes), less the longest
   # text around a name in one of its files (its temporary name included), leaves 214
   # characters for a flight, 201 for a manoeuvre, 214 for a sweep (rotorstudy/filenames.py works
@@ -672,6 +674,18 @@ properties:
               or same (the first attempt's)
             enum: [exact, segment_hessian, gauss_newton, fd, same]
             default: exact
+          halvings:
+            description: >-
+              step control of a continuation (amplitude and retry): a step that fails is
+              tried again from the last converged fraction with half the step, at most this
+              many times per configured fraction, and the step doubles again after each step
+              that converges (0: no step control, the continuation stops at its first failed
+              step). Measured: M4's deceleration at 60 kt and lateral reposition at NS200-NI4
+              fail the step 0.75 -> 1 and converge with halved steps [-]
+            type: integer
+            minimum: 0
+            maximum: 10
+            default: 4
       control_limits_deg:
         description: optional full-control limits [min, max] by control name [deg] (clipped control law)
         type: object
