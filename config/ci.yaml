@@ -20,6 +20,10 @@ solve:
        start: impulsive}
     - {maneuver: [hover_turn, lateral_reposition], model: M4, ns: 200, ni: 4,
        start: "warm:M2-NS200-NI4"}
+    # the issue's deceleration at 60 kt (5 m/s over 6 s): its M4 fails from M2 and converges
+    # by the retry's step control (measured: 0.25 0.5 0.75 0.8125 0.9375 1, about 2 min)
+    - {maneuver: decel_v60, model: [M1, M2], ns: 200, ni: 4, start: impulsive}
+    - {maneuver: decel_v60, model: M4, ns: 200, ni: 4, start: "warm:M2-NS200-NI4"}
   ns_study: {ns: [30, 40, 50, 100], ni: 4}
   ni_study: {ni: [2, 4]}
   start_study: {ns: 200, ni: 4, starts: [impulsive, "warm:M1-NS200-NI4", "warm:M2-NS200-NI4"]}

@@ -93,8 +93,9 @@ def test_a_duration_sweep_below_the_floor_is_refused(ci):
 
 def test_a_step_below_the_floor_is_refused(ci):
     lines = problems(with_table(ci, 1.0, ns=20000, ni=10))
+    where = len(ci["solve"]["grids"])                     # the entry with_table appends
     assert len(lines) == 1
-    assert lines[0].startswith("solve.grids[6]: NS20000-NI10 on the 1 s horizon of 'tiny' "
+    assert lines[0].startswith(f"solve.grids[{where}]: NS20000-NI10 on the 1 s horizon of 'tiny' "
                                "takes RK4 steps of 5e-06 s; allowed: steps >= 1.93e-05 s, NS x NI "
                                "<= 51865 here")
     assert problems(with_table(ci, 1.0, ns=5000, ni=10)) == []        # 2e-5 s: above the floor
@@ -185,7 +186,7 @@ def test_every_planned_solve_of_the_shipped_configurations_is_stable(name, real_
         check_solve_step(run, lin)
         margins.append(step_margin(stable_roots(lin, run.model), run.maneuver.t_final, run.ns,
                                    run.ni)[0])
-    assert len(margins) == (35 if name == "ci" else 118)
+    assert len(margins) == (38 if name == "ci" else 118)
     assert min(margins) > 1.1
 
 
@@ -226,13 +227,13 @@ def test_50_grid_entries_of_100_manoeuvres_are_refused(study):
 
 
 def test_many_small_jobs_are_refused(ci):
-    """Sweeps of one point and one model up to 2000 solves in all (1973 beside config/ci.yaml's
-    27), within their bound, but each sweep is two jobs (its solve, its collection)."""
+    """Sweeps of one point and one model up to 2000 solves in all (beside config/ci.yaml's
+    others), within their bound, but each sweep is two jobs (its solve, its collection)."""
     from rotorstudy.config import bounds
 
     cfg = copy.deepcopy(ci)
     base = {k: v for k, v in cfg["sweeps"]["bobup_height"].items() if k != "starts"}
-    others = bounds.count_plan(dict(cfg, sweeps={}))["solves"]      # 27 in config/ci.yaml
+    others = bounds.count_plan(dict(cfg, sweeps={}))["solves"]
     cfg["sweeps"] = {f"s{i}": dict(base, values=[5.0], models=["M1"], reference="M1")
                      for i in range(bounds.MAX_SOLVES - others)}
     n = bounds.count_plan(cfg)
@@ -264,7 +265,7 @@ def test_the_count_is_what_snakemake_plans(ci, tmp_path):
     assert n["validation_points"] == len(per_rule["validation_point"])
     # every manoeuvre's figure, and a performance job (figure and two tables) for one with bounds
     assert n["maneuver_reports"] == len(per_rule["maneuver_figure"]) + len(
-        per_rule["maneuver_performance"]) // 3 == 5 + 5
+        per_rule["maneuver_performance"]) // 3 == 6 + 6
 
 
 # ------------------------------------------------------------ item 5: names and file names

@@ -18,7 +18,7 @@ def in_repo(monkeypatch):
 
 @pytest.mark.parametrize("args, files, solves", [
     ([], "config/config.yaml", 118), (["config/config.yaml"], "config/config.yaml", 118),
-    (["config/ci.yaml"], "config/config.yaml, config/ci.yaml", 35)])
+    (["config/ci.yaml"], "config/config.yaml, config/ci.yaml", 38)])
 def test_validate_ok(in_repo, capsys, args, files, solves):
     """As Snakemake reads --configfile: the overlays merged over config/config.yaml."""
     assert main(["validate", *args]) == 0
