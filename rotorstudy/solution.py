@@ -18,6 +18,11 @@ Output conventions (in addition to io's CF metadata):
   the first iteration (see :class:`rotorstudy.shooting.ShootingResult`).
 - attribute ``threads``: numba threads of the segment kernels in this solve; its wall times
   (``seconds``, ``seconds_per_iteration``) were measured with them.
+- attribute ``second_order`` (M3, M4, converged solves): ``even`` or ``odd``, the parity of
+  the number of negative directions of the second variation, from the sign of the shooting
+  Jacobian's determinant at the solution against the trim's
+  (:meth:`rotorstudy.shooting.MultipleShooting.second_order_parity`); ``odd``: stationary, not a
+  local minimum; ``even``: consistent with a minimum; ``singular``: a determinant is zero.
 - attributes ``performance_*``: the task performance of a manoeuvre with ``performance``
   bounds (:func:`performance_attrs`, written by the solve stage beside the solution; names in
   ``docs/architecture.md`` §13).

@@ -244,6 +244,18 @@ def solve_maneuver(maneuver, model, ns, ni, linear_ds, options, aircraft=None, w
     log.info("%s: %s; J = %.6g; %.3f s per iteration; call ratio %.1f", maneuver.name,
              res.message, res.cost, res.seconds_per_iteration, res.call_ratio)
     ds = solution_dataset(prob, solver, res, maneuver.name, label)
+    if res.success and model in NONLINEAR_MODELS:
+        # the necessary conditions hold; whether the extremal can be a minimum is the parity
+        # of its second variation's index (MultipleShooting.second_order_parity); the linear
+        # models' problems are linear-quadratic but for the heading-rate term: not checked
+        parity = ds.attrs["second_order"] = solver.second_order_parity(res.Z)
+        if parity == "odd":
+            log.warning("%s with %s: the solution is stationary, but its second variation has "
+                        "an odd number of negative directions: not a local minimum",
+                        maneuver.name, model)
+        elif parity == "singular":
+            log.warning("%s with %s: the shooting Jacobian is singular at the solution or at "
+                        "trim: the second-order parity is not determined", maneuver.name, model)
     if trim_ds is not None:
         ds.attrs["trim_converged"] = int(trim_ds.attrs.get("converged", -1))
         if "x" in trim_ds:

@@ -126,3 +126,25 @@ def test_no_control_authority_is_singular_with_the_block_lu():
 def test_unknown_linear_solver_is_refused():
     with pytest.raises(ValueError, match="linear_solver.*allowed"):
         MultipleShooting(problem(0.0, "bobup"), 10, 2, linear_solver="dense")
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_determinant_sign_is_that_of_the_dense_matrix(seed):
+    """BlockSystem.determinant_sign (SuperLU's pivots and the parity of its permutations, on the
+    equilibrated matrix) against numpy's sign of det of the same matrix assembled dense."""
+    rng = np.random.default_rng(seed)
+    ns, n = 3, 2
+    N = 2 * n + 2
+    Ja, G, _, _, Jb, _ = random_abd(rng, ns, n, zero_diagonal=seed % 2 == 1)
+    system = BlockSystem(ns, n, N, Ja, linear_solver="superlu")
+    dense = system.assemble(G, Jb).toarray()
+    assert system.determinant_sign(G, Jb) == int(np.linalg.slogdet(dense)[0])
+
+
+def test_permutation_parity():
+    from rotorstudy.shooting.system import _transpositions
+
+    assert _transpositions(np.arange(5)) == 0
+    assert _transpositions(np.array([1, 0, 2])) == 1                  # one swap
+    assert _transpositions(np.array([1, 2, 0])) == 0                  # a 3-cycle: two swaps
+    assert _transpositions(np.array([1, 0, 3, 2, 5, 6, 4])) == 0      # 1 + 1 + 2

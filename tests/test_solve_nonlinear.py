@@ -136,6 +136,42 @@ def test_retry_turns_a_failed_warm_start_into_a_converged_solve(cfg, hover_linea
     np.testing.assert_allclose(ds.target.values, m4.target.values, atol=1e-12)
 
 
+def test_the_short_bobup_is_a_minimum_by_its_parity(m4, m2):
+    """A converged M4 solve records the parity of its second variation's index: the short
+    bob-up's (a small manoeuvre, near the linearisation's linear-quadratic problem) is even;
+    the linear models' are not checked."""
+    assert m4.attrs["second_order"] == "even"
+    assert "second_order" not in m2.attrs
+
+
+@pytest.mark.slow  # M2 and two M4 solves at 60 kt, NS200-NI4
+def test_a_stationary_solution_that_is_not_a_minimum_is_told_apart(real_linear):
+    """The deceleration at 60 kt (M4, NS200-NI4, exact blocks): its branch of solutions crosses
+    a singular point of the shooting Jacobian between 0.3 and 0.35 of the amplitude (measured
+    with CI's linearisation: det M changes sign there, a flap mode at 2.6 s), so the solution
+    at a quarter of the amplitude has even parity and the one at half odd: stationary, not a
+    local minimum. Both converge: the first-order conditions cannot tell them apart."""
+    from rotorstudy.aircraft import load_aircraft
+    from conftest import planned_run, study_config
+
+    cfg = study_config("ci.yaml")
+    lin = real_linear["v60"]
+    m2 = solve_planned(cfg, "decel_v60", "M2", 200, 4, lin)
+    run = planned_run(cfg, "decel_v60", "M4", 200, 4, "warm:M2-NS200-NI4")
+    ac = load_aircraft(run.aircraft.path)
+    options = run.solver.for_retry()
+    assert options.jacobian == "exact"
+    quarter = solve.solve_maneuver(run.maneuver.scaled(0.25), "M4", 200, 4, lin, options, ac,
+                                   warm=m2, start_scale=0.25)
+    half = solve.solve_maneuver(run.maneuver.scaled(0.5), "M4", 200, 4, lin, options, ac,
+                                warm=quarter, start_scale=2.0)
+    assert quarter.attrs["converged"] == 1 and half.attrs["converged"] == 1
+    assert quarter.attrs["max_hamiltonian_gradient"] < 1e-8
+    assert half.attrs["max_hamiltonian_gradient"] < 1e-8
+    assert quarter.attrs["second_order"] == "even"
+    assert half.attrs["second_order"] == "odd"
+
+
 def test_a_solve_that_converges_at_once_is_not_retried(m4):
     a = m4.attrs
     assert a["converged"] == 1 and a["path"] == "warm:M2-NS30-NI8"

@@ -195,6 +195,31 @@ class MultipleShooting:
         """Factors of M with the blocks G and the terminal rows at Z."""
         return self.system.factor(G, self.problem.terminal_jacobian(Z[-1]))
 
+    def second_order_parity(self, Z):
+        """``even`` or ``odd``: the parity of the number of negative directions of the second
+        variation at the extremal Z, from the sign of det M (exact blocks) at Z against its
+        sign at the impulsive guess, the trim, where the problem is the linear-quadratic one of
+        the linearisation (index 0); ``singular`` if either determinant is zero.
+
+        Why: along a family of extremals the index of the second variation changes only where
+        the linearised boundary-value problem, and so M, is singular (Morse's index theorem:
+        each such point is a conjugate point), and det M changes sign there. Odd: the extremal
+        is stationary but not a local minimum. Even: consistent with a minimum (index 0, or 2,
+        4, ...), not a proof of one. Measured: the deceleration at 60 kt, M4, NS200-NI4, is odd
+        from 0.35 to 0.8 of its amplitude and even at 1 (docs/maneuver-library.md). Costs two
+        Jacobian evaluations and two sparse LU factorisations.
+        """
+        p = self.problem
+        signs = []
+        for nodes in (np.ascontiguousarray(Z, dtype=float), p.impulsive_guess(self.ns)):
+            G, *_ = self.blocks(nodes, method="exact")
+            if not np.all(np.isfinite(G)):
+                return "singular"
+            signs.append(self.system.determinant_sign(G, p.terminal_jacobian(nodes[-1])))
+        if 0 in signs:
+            return "singular"
+        return "even" if signs[0] == signs[1] else "odd"
+
     def scales(self, Z, dZ=None):
         """Scale per component of z (N,), see the module docstring."""
         s = np.max(np.abs(Z), axis=0)

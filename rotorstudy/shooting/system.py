@@ -96,6 +96,22 @@ class BlockFactors:
         return (self.cs * x).ravel()
 
 
+def _transpositions(perm):
+    """The parity of a permutation (an index array) as its count of transpositions mod 2:
+    n minus the number of its cycles."""
+    perm = np.asarray(perm)
+    seen = np.zeros(perm.size, dtype=bool)
+    cycles = 0
+    for start in range(perm.size):
+        if not seen[start]:
+            cycles += 1
+            j = start
+            while not seen[j]:
+                seen[j] = True
+                j = perm[j]
+    return (perm.size - cycles) % 2
+
+
 class BlockSystem:
     """Pattern, assembly and factorisation of M for NS segments of N unknowns per node.
 
@@ -215,6 +231,23 @@ class BlockSystem:
         if diag.min() / diag.max() <= SINGULAR_PIVOT_RATIO:
             self._check_condition(M, lu)
         return Factors(lu, rs, cs.ravel())
+
+    def determinant_sign(self, G, Jb):
+        """The sign of det M (+1 or -1; 0 if M is singular) from SuperLU's factors of the
+        equilibrated matrix (positive row and column scales: the same sign), with the parity of
+        its row and column permutations."""
+        ra, rg, rb, cs = self._equilibration(G, Jb)
+        M = self._scaled_matrix(G, Jb, ra, rg, rb, cs)
+        try:
+            lu = self._superlu(M)
+        except Singular:
+            return 0
+        d = lu.U.diagonal()
+        if not np.all(np.isfinite(d)) or np.any(d == 0.0):
+            return 0
+        negative = int(np.count_nonzero(d < 0.0))
+        odd = (negative + _transpositions(lu.perm_r) + _transpositions(lu.perm_c)) % 2
+        return -1 if odd else 1
 
     def _scaled_matrix(self, G, Jb, ra, rg, rb, cs):
         return self.assemble(G * rg[:, :, None] * cs[:-1, None, :], Jb * rb[:, None] * cs[-1],
