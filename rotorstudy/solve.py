@@ -285,7 +285,8 @@ def _continuation(run, inputs, warm, label, steps, threads):
     Step control (``run.solver.halvings``): a step that fails is tried again from the last
     converged fraction with half the step, at most ``halvings`` times per fraction of
     ``steps``; after a step converges the step doubles again (never past the next fraction of
-    ``steps``). Why: measured on M4 at NS200-NI4 (the deceleration at 60 kt), the branch of
+    ``steps``). A fraction that failed is not aimed at again, but for the last (1): a listed
+    one is passed, the steps go on to the next. Why: measured on M4 at NS200-NI4 (the deceleration at 60 kt), the branch of
     solutions passes points where the shooting Jacobian is singular (its smallest singular
     value, a flap mode at one time, falls from 1.6e-4 at 0.797 to 8.3e-5 at 0.799; the
     determinant changes sign between 0.799 and 0.81): a step that ends near such a point
@@ -304,40 +305,54 @@ def _continuation(run, inputs, warm, label, steps, threads):
     src, prev, done, ds = warm, 1.0, [], None
     older = None                        # (solution, fraction) of the step before the last
     reached, stopped = 0.0, False       # the last converged fraction (0: the start)
-    for target in steps:
-        step, failures = target - reached, 0
-        while reached < target:
+    targets = list(steps)               # the listed fractions still ahead
+    failed = []                         # the fractions that failed
+    step, failures = targets[0], 0
+    while targets:
+        target = targets[0]
+        fraction = min(target, reached + step)
+        while fraction < 1.0 and any(abs(fraction - f) <= 1e-12 for f in failed):
+            # never again a fraction that failed, but the last (1: aimed at again from nearer);
+            # halved steps from the same base land on the listed fractions' dyadic multiples
+            step *= 0.5
             fraction = min(target, reached + step)
-            log.info("continuation: amplitude fraction %g", fraction)
-            # predictor: the last solution scaled to the new fraction (exact for a linear
-            # model); from the third step on, the secant through the last two solutions,
-            # which also carries what does not scale with the amplitude (measured: M4
-            # deceleration at 60 kt, NS200-NI4, 0.5 -> 1: scaled start residual 66, Newton
-            # stalls at 48)
-            secant = None if older is None else (older[0], (fraction - prev) / (prev - older[1]))
-            ds = solve_maneuver(run.maneuver.scaled(fraction), run.model, run.ns, run.ni,
-                                inputs.linear, run.solver, inputs.aircraft, warm=src,
-                                start_label=label, threads=threads, trim_ds=inputs.trim,
-                                start_scale=fraction / prev, secant=secant)
-            ok = bool(ds.attrs["converged"])
-            done.append((fraction, int(ds.attrs["iterations"]), ok))
-            if ok:
-                if src is not warm:
-                    older = (src, prev)
-                src, prev, reached = ds, fraction, fraction
+        log.info("continuation: amplitude fraction %g", fraction)
+        # predictor: the last solution scaled to the new fraction (exact for a linear model);
+        # from the third step on, the secant through the last two solutions, which also
+        # carries what does not scale with the amplitude (measured: M4 deceleration at 60 kt,
+        # NS200-NI4, 0.5 -> 1: scaled start residual 66, Newton stalls at 48)
+        secant = None if older is None else (older[0], (fraction - prev) / (prev - older[1]))
+        ds = solve_maneuver(run.maneuver.scaled(fraction), run.model, run.ns, run.ni,
+                            inputs.linear, run.solver, inputs.aircraft, warm=src,
+                            start_label=label, threads=threads, trim_ds=inputs.trim,
+                            start_scale=fraction / prev, secant=secant)
+        ok = bool(ds.attrs["converged"])
+        done.append((fraction, int(ds.attrs["iterations"]), ok))
+        if ok:
+            if src is not warm:
+                older = (src, prev)
+            src, prev, reached = ds, fraction, fraction
+            if fraction == target:
+                targets.pop(0)
+                if targets:
+                    step, failures = targets[0] - reached, 0        # the listed increment
+            else:
                 # doubled, but not past the fraction aimed at: a halved step must be shorter
                 step = min(2.0 * step, target - reached)
-                continue
-            failures += 1
-            if failures > halvings:
-                stopped = True
-                break
-            step *= 0.5
-            log.warning("continuation: the step to amplitude fraction %g failed (%s); trying "
-                        "%g (step halved, %d of %d)", fraction, ds.attrs["reason"],
-                        reached + step, failures, halvings)
-        if stopped:
+            continue
+        failed.append(fraction)
+        failures += 1
+        if failures > halvings:
+            stopped = True
             break
+        if fraction == target and len(targets) > 1:
+            # a listed fraction that failed is passed, not aimed at again (one near a singular
+            # point of the branch stalls from any side: measured on the deceleration at
+            # NS1500-NI6, 0.75 from 0.5 and from 0.625)
+            targets.pop(0)
+        step *= 0.5
+        log.warning("continuation: the step to amplitude fraction %g failed (%s); halving the "
+                    "step (%d of %d)", fraction, ds.attrs["reason"], failures, halvings)
     ds.attrs["continuation"] = _fractions(f for f, _, _ in done)
     ds.attrs["continuation_iterations"] = " ".join(str(i) for _, i, _ in done)
     ds.attrs["iterations_total"] = int(sum(i for _, i, _ in done))

@@ -416,3 +416,46 @@ def test_continuation_stops_when_its_halvings_are_used_up(monkeypatch):
     assert ds.attrs["message"] == ("continuation stopped at amplitude fraction 1: damping "
                                    "factor below 0.0001")
     assert "continuation_halved" not in ds.attrs
+
+
+def _tries(monkeypatch, fails, steps=(0.25, 0.5, 0.75, 1.0), halvings=4):
+    """The fractions solve._continuation tries with a solve that fails where
+    ``fails(fraction, last converged fraction)``, and its dataset."""
+    import types
+
+    import xarray as xr
+
+    tried = []
+
+    def fake(maneuver, model, ns, ni, linear, options, aircraft, warm=None, **kw):
+        f = maneuver.fraction
+        ok = not fails(f, warm.attrs.get("fraction", 0.0))
+        tried.append(f)
+        return xr.Dataset(attrs={"converged": int(ok), "iterations": 2, "reason": "x",
+                                 "message": "x", **({"fraction": f} if ok else {})})
+
+    monkeypatch.setattr(solve, "solve_maneuver", fake)
+    run = types.SimpleNamespace(maneuver=_Scaled(), model="M4", ns=10, ni=4,
+                                solver=types.SimpleNamespace(halvings=halvings))
+    ds = solve._continuation(run, types.SimpleNamespace(linear=None, aircraft=None, trim=None),
+                             xr.Dataset(attrs={"converged": 1}), "warm", list(steps), None)
+    return tried, ds
+
+
+def test_a_listed_fraction_that_fails_is_passed(monkeypatch):
+    """A singular point exactly at 0.75 (it fails from any start): the continuation passes it
+    (0.625, then 0.875) instead of aiming at it until the halvings are used up."""
+    tried, ds = _tries(monkeypatch, lambda f, last: abs(f - 0.75) < 1e-9)
+    assert ds.attrs["converged"] == 1
+    assert tried == [0.25, 0.5, 0.75, 0.625, 0.875, 1.0]
+    assert ds.attrs["continuation_path"] == "0.25 0.5 0.625 0.875 1"
+
+
+def test_a_step_never_ends_on_a_fraction_that_failed(monkeypatch):
+    """After 0.75 (everywhere) and 0.875 (from 0.625) fail, the halved step from 0.625 would end
+    on 0.75 again: it is halved once more (0.6875). The last fraction, 1, is aimed at again
+    after it failed (test_continuation_halves_a_failed_step_and_goes_on)."""
+    tried, ds = _tries(monkeypatch, lambda f, last: abs(f - 0.75) < 1e-9 or (
+        abs(f - 0.875) < 1e-9 and abs(last - 0.625) < 1e-9))
+    assert ds.attrs["converged"] == 1
+    assert tried == [0.25, 0.5, 0.75, 0.625, 0.875, 0.6875, 0.8125, 1.0]

@@ -679,8 +679,9 @@ properties:
               step control of a continuation (amplitude and retry): a step that fails is
               tried again from the last converged fraction with half the step, at most this
               many times per configured fraction, and the step doubles again after each step
-              that converges (0: no step control, the continuation stops at its first failed
-              step). Measured: M4's deceleration at 60 kt and lateral reposition at NS200-NI4
+              that converges; a fraction that failed is not aimed at again, but 1 (a listed
+              one is passed); 0: no step control, the continuation stops at its first failed
+              step. Measured: M4's deceleration at 60 kt and lateral reposition at NS200-NI4
               fail the step 0.75 -> 1 and converge with halved steps [-]
             type: integer
             minimum: 0
