@@ -195,7 +195,7 @@ def _scaled_start(Z0, n, scale):
 
 def solve_maneuver(maneuver, model, ns, ni, linear_ds, options, aircraft=None, warm=None,
                    start_label=None, threads=None, trim_ds=None, start_scale=1.0,
-                   secant=None):
+                   secant=None, second_order=True):
     """Solve one manoeuvre with one model on one grid, from specs.
 
     Parameters
@@ -223,6 +223,9 @@ def solve_maneuver(maneuver, model, ns, ni, linear_ds, options, aircraft=None, w
     secant : (xarray.Dataset, float), optional
         A continuation's secant predictor: an earlier solution ``older`` and the ratio ``r``;
         the start is ``Z(warm) + r (Z(warm) - Z(older))`` (``start_scale`` then unused).
+    second_order : bool, optional
+        M3, M4: record the parity of a converged solution's second variation
+        (``second_order``; two exact Jacobians; a continuation's intermediate steps skip it).
 
     Returns
     -------
@@ -244,7 +247,7 @@ def solve_maneuver(maneuver, model, ns, ni, linear_ds, options, aircraft=None, w
     log.info("%s: %s; J = %.6g; %.3f s per iteration; call ratio %.1f", maneuver.name,
              res.message, res.cost, res.seconds_per_iteration, res.call_ratio)
     ds = solution_dataset(prob, solver, res, maneuver.name, label)
-    if res.success and model in NONLINEAR_MODELS:
+    if res.success and second_order and model in NONLINEAR_MODELS:
         # the necessary conditions hold; whether the extremal can be a minimum is the parity
         # of its second variation's index (MultipleShooting.second_order_parity); the linear
         # models' problems are linear-quadratic but for the heading-rate term: not checked
@@ -286,8 +289,9 @@ def _continuation(run, inputs, warm, label, steps, threads):
     converged fraction with half the step, at most ``halvings`` times per fraction of
     ``steps``; after a step converges the step doubles again (never past the next fraction of
     ``steps``). A fraction that failed is not aimed at again, but for the last (1): a listed
-    one is passed, the steps go on to the next. Why: measured on M4 at NS200-NI4 (the deceleration at 60 kt), the branch of
-    solutions passes points where the shooting Jacobian is singular (its smallest singular
+    one is passed, the steps go on to the next. Why: measured on M4 at NS200-NI4 (the
+    deceleration at 60 kt), the branch of solutions passes points where the shooting Jacobian
+    is singular (its smallest singular
     value, a flap mode at one time, falls from 1.6e-4 at 0.797 to 8.3e-5 at 0.799; the
     determinant changes sign between 0.799 and 0.81): a step that ends near such a point
     stalls (Newton goes to the singular point, residual stuck), a step that ends past it
@@ -325,7 +329,8 @@ def _continuation(run, inputs, warm, label, steps, threads):
         ds = solve_maneuver(run.maneuver.scaled(fraction), run.model, run.ns, run.ni,
                             inputs.linear, run.solver, inputs.aircraft, warm=src,
                             start_label=label, threads=threads, trim_ds=inputs.trim,
-                            start_scale=fraction / prev, secant=secant)
+                            start_scale=fraction / prev, secant=secant,
+                            second_order=fraction == 1.0)
         ok = bool(ds.attrs["converged"])
         done.append((fraction, int(ds.attrs["iterations"]), ok))
         if ok:

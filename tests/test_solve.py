@@ -344,8 +344,9 @@ def _step_control(monkeypatch, halvings):
     calls = []
 
     def fake(maneuver, model, ns, ni, linear, options, aircraft, warm=None, start_label=None,
-             threads=None, trim_ds=None, start_scale=1.0, secant=None):
+             threads=None, trim_ds=None, start_scale=1.0, secant=None, second_order=True):
         f = maneuver.fraction
+        assert second_order == (f == 1.0)         # the parity of the last step only
         last = warm.attrs["fraction"] if "fraction" in warm.attrs else 0.0
         ok = not (f > 0.8 and f - last > 0.2 or 0.86 <= f <= 0.9)
         calls.append((f, last, secant[0].attrs.get("fraction") if secant else None))

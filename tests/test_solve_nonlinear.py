@@ -127,6 +127,7 @@ def test_retry_turns_a_failed_warm_start_into_a_converged_solve(cfg, hover_linea
     assert a["path"] == "warm:M2-NS30-NI8 + continuation 0.25 0.5 0.75 1 (exact blocks)"
     assert a["jacobian"] == "exact"
     assert a["first_attempt"] == "warm:M2-NS30-NI8: too many iterations after 4 iterations"
+    assert a["second_order"] == "even"                 # checked on the last step
     steps = [int(i) for i in a["continuation_iterations"].split()]
     assert len(steps) == 4 and max(steps) <= 4
     assert a["iterations_total"] == sum(steps) + 4
