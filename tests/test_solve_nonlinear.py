@@ -149,9 +149,10 @@ def test_the_short_bobup_is_a_minimum_by_its_parity(m4, m2):
 def test_a_stationary_solution_that_is_not_a_minimum_is_told_apart(real_linear):
     """The deceleration at 60 kt (M4, NS200-NI4, exact blocks): its branch of solutions crosses
     a singular point of the shooting Jacobian between 0.3 and 0.35 of the amplitude (measured
-    with CI's linearisation: det M changes sign there, a flap mode at 2.6 s), so the solution
-    at a quarter of the amplitude has even parity and the one at half odd: stationary, not a
-    local minimum. Both converge: the first-order conditions cannot tell them apart."""
+    with CI's linearisation: det M changes sign there, a flap mode at 2.6 s; this test's coarser
+    one, 12 azimuth points, gives the same parities), so the solution at a quarter of the
+    amplitude has even parity and the one at half odd: stationary, not a local minimum. Both
+    converge: the first-order conditions cannot tell them apart."""
     from rotorstudy.aircraft import load_aircraft
     from conftest import planned_run, study_config
 
