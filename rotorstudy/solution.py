@@ -22,7 +22,8 @@ Output conventions (in addition to io's CF metadata):
   the number of negative directions of the second variation, from the sign of the shooting
   Jacobian's determinant at the solution against the trim's
   (:meth:`rotorstudy.shooting.MultipleShooting.second_order_parity`); ``odd``: stationary, not a
-  local minimum; ``even``: consistent with a minimum; ``singular``: a determinant is zero.
+  local minimum; ``even``: consistent with a minimum; ``singular``: a determinant is zero
+  or a set of blocks is not finite (not determined).
 - attributes ``performance_*``: the task performance of a manoeuvre with ``performance``
   bounds (:func:`performance_attrs`, written by the solve stage beside the solution; names in
   ``docs/architecture.md`` §13).

@@ -291,11 +291,11 @@ def _continuation(run, inputs, warm, label, steps, threads):
     ``steps``). A fraction that failed is not aimed at again, but for the last (1): a listed
     one is passed, the steps go on to the next. Why: measured on M4 at NS200-NI4 (the
     deceleration at 60 kt), the branch of solutions passes points where the shooting Jacobian
-    is singular (its smallest singular
-    value, a flap mode at one time, falls from 1.6e-4 at 0.797 to 8.3e-5 at 0.799; the
-    determinant changes sign between 0.799 and 0.81): a step that ends near such a point
-    stalls (Newton goes to the singular point, residual stuck), a step that ends past it
-    converges. The continuation stops when the halvings of one fraction are used up.
+    is singular (its smallest singular value, a flap mode at one time, falls from 1.6e-4 at
+    0.797 to 8.3e-5 at 0.799; the determinant changes sign between 0.799 and 0.81): a step
+    that ends near such a point stalls (Newton goes to the singular point, residual stuck), a
+    step that ends past it converges. The continuation stops when the halvings of one
+    fraction are used up.
 
     Returns
     -------
@@ -362,9 +362,7 @@ def _continuation(run, inputs, warm, label, steps, threads):
     ds.attrs["continuation_iterations"] = " ".join(str(i) for _, i, _ in done)
     ds.attrs["iterations_total"] = int(sum(i for _, i, _ in done))
     ds.attrs["continuation_path"] = _fractions(f for f, _, ok in done if ok)
-    halved = [f for f, _, ok in done if not ok]
-    if stopped:
-        halved = halved[:-1]            # the last failure stopped the run: it halved nothing
+    halved = failed[:-1] if stopped else failed   # a stopped run's last failure halved nothing
     if halved:
         ds.attrs["continuation_halved"] = _fractions(halved)
     # the manoeuvre this dataset solves, as a fraction of the configured one (1 unless the

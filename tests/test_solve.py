@@ -333,10 +333,11 @@ class _Scaled:
         return _Scaled(self.fraction * fraction)
 
 
-def _step_control(monkeypatch, halvings):
-    """solve._continuation over 0.25 0.5 0.75 1 with a solve that fails a step longer than 0.2
-    beyond 0.8 or one ending in [0.86, 0.9] (a singular point of the branch there): the calls
-    made."""
+def _continue(monkeypatch, fails, steps=(0.25, 0.5, 0.75, 1.0), halvings=4):
+    """solve._continuation over ``steps`` with a stand-in solve that fails where
+    ``fails(fraction, last converged fraction)`` (3 iterations when it converges, 7 when it
+    fails): its dataset and the calls made, ``(fraction, start's fraction, secant's older
+    fraction)``."""
     import types
 
     import xarray as xr
@@ -347,8 +348,8 @@ def _step_control(monkeypatch, halvings):
              threads=None, trim_ds=None, start_scale=1.0, secant=None, second_order=True):
         f = maneuver.fraction
         assert second_order == (f == 1.0)         # the parity of the last step only
-        last = warm.attrs["fraction"] if "fraction" in warm.attrs else 0.0
-        ok = not (f > 0.8 and f - last > 0.2 or 0.86 <= f <= 0.9)
+        last = warm.attrs.get("fraction", 0.0)
+        ok = not fails(f, last)
         calls.append((f, last, secant[0].attrs.get("fraction") if secant else None))
         return xr.Dataset(attrs={"converged": int(ok), "iterations": 3 if ok else 7,
                                  "reason": "converged" if ok else "diverged",
@@ -360,11 +361,17 @@ def _step_control(monkeypatch, halvings):
                                 solver=types.SimpleNamespace(halvings=halvings))
     inputs = types.SimpleNamespace(linear=None, aircraft=None, trim=None)
     start = xr.Dataset(attrs={"converged": 1})
-    return solve._continuation(run, inputs, start, "warm", [0.25, 0.5, 0.75, 1.0], None), calls
+    return solve._continuation(run, inputs, start, "warm", list(steps), None), calls
+
+
+def _near_singular(f, last):
+    """Fails a step longer than 0.2 beyond 0.8, or one ending in [0.86, 0.9] (a singular point
+    of the branch there)."""
+    return f > 0.8 and f - last > 0.2 or 0.86 <= f <= 0.9
 
 
 def test_continuation_halves_a_failed_step_and_goes_on(monkeypatch):
-    ds, calls = _step_control(monkeypatch, halvings=4)
+    ds, calls = _continue(monkeypatch, _near_singular)
     a = ds.attrs
     assert a["converged"] == 1 and a["amplitude_fraction"] == 1.0
     assert a["continuation"] == "0.25 0.5 0.75 1 0.875 0.8125 0.9375 1"
@@ -383,72 +390,31 @@ def test_continuation_never_retries_the_fraction_that_failed(monkeypatch):
     after a failure gives a shorter step: with every step longer than 0.1 to beyond 0.9 failing,
     0.75 -> 1 fails, 0.875 converges, 0.875 -> 1 fails, and the next try is 0.9375 (the doubled
     step 0.25, halved again, would have tried 1 once more)."""
-    import types
-
-    import xarray as xr
-
-    tried = []
-
-    def fake(maneuver, model, ns, ni, linear, options, aircraft, warm=None, **kw):
-        f = maneuver.fraction
-        last = warm.attrs.get("fraction", 0.0)
-        ok = not (f > 0.9 and f - last > 0.1)
-        tried.append(f)
-        return xr.Dataset(attrs={"converged": int(ok), "iterations": 2, "reason": "x",
-                                 "message": "x", **({"fraction": f} if ok else {})})
-
-    monkeypatch.setattr(solve, "solve_maneuver", fake)
-    run = types.SimpleNamespace(maneuver=_Scaled(), model="M4", ns=10, ni=4,
-                                solver=types.SimpleNamespace(halvings=4))
-    ds = solve._continuation(run, types.SimpleNamespace(linear=None, aircraft=None, trim=None),
-                             xr.Dataset(attrs={"converged": 1}), "warm", [0.75, 1.0], None)
+    ds, calls = _continue(monkeypatch, lambda f, last: f > 0.9 and f - last > 0.1,
+                          steps=(0.75, 1.0))
     assert ds.attrs["converged"] == 1
-    assert tried == [0.75, 1.0, 0.875, 1.0, 0.9375, 1.0]
+    assert [c[0] for c in calls] == [0.75, 1.0, 0.875, 1.0, 0.9375, 1.0]
 
 
 def test_continuation_stops_when_its_halvings_are_used_up(monkeypatch):
-    ds, _ = _step_control(monkeypatch, halvings=1)
+    ds, _ = _continue(monkeypatch, _near_singular, halvings=1)
     a = ds.attrs
     assert a["converged"] == 0 and a["amplitude_fraction"] == 0.875
     assert a["message"] == ("continuation stopped at amplitude fraction 0.875 (last converged "
                             "0.75, the step halved 1 times): damping factor below 0.0001")
     assert a["continuation_halved"] == "1" and a["continuation_path"] == "0.25 0.5 0.75"
-    ds, _ = _step_control(monkeypatch, halvings=0)
+    ds, _ = _continue(monkeypatch, _near_singular, halvings=0)
     assert ds.attrs["message"] == ("continuation stopped at amplitude fraction 1: damping "
                                    "factor below 0.0001")
     assert "continuation_halved" not in ds.attrs
 
 
-def _tries(monkeypatch, fails, steps=(0.25, 0.5, 0.75, 1.0), halvings=4):
-    """The fractions solve._continuation tries with a solve that fails where
-    ``fails(fraction, last converged fraction)``, and its dataset."""
-    import types
-
-    import xarray as xr
-
-    tried = []
-
-    def fake(maneuver, model, ns, ni, linear, options, aircraft, warm=None, **kw):
-        f = maneuver.fraction
-        ok = not fails(f, warm.attrs.get("fraction", 0.0))
-        tried.append(f)
-        return xr.Dataset(attrs={"converged": int(ok), "iterations": 2, "reason": "x",
-                                 "message": "x", **({"fraction": f} if ok else {})})
-
-    monkeypatch.setattr(solve, "solve_maneuver", fake)
-    run = types.SimpleNamespace(maneuver=_Scaled(), model="M4", ns=10, ni=4,
-                                solver=types.SimpleNamespace(halvings=halvings))
-    ds = solve._continuation(run, types.SimpleNamespace(linear=None, aircraft=None, trim=None),
-                             xr.Dataset(attrs={"converged": 1}), "warm", list(steps), None)
-    return tried, ds
-
-
 def test_a_listed_fraction_that_fails_is_passed(monkeypatch):
     """A singular point exactly at 0.75 (it fails from any start): the continuation passes it
     (0.625, then 0.875) instead of aiming at it until the halvings are used up."""
-    tried, ds = _tries(monkeypatch, lambda f, last: abs(f - 0.75) < 1e-9)
+    ds, calls = _continue(monkeypatch, lambda f, last: abs(f - 0.75) < 1e-9)
     assert ds.attrs["converged"] == 1
-    assert tried == [0.25, 0.5, 0.75, 0.625, 0.875, 1.0]
+    assert [c[0] for c in calls] == [0.25, 0.5, 0.75, 0.625, 0.875, 1.0]
     assert ds.attrs["continuation_path"] == "0.25 0.5 0.625 0.875 1"
 
 
@@ -456,7 +422,7 @@ def test_a_step_never_ends_on_a_fraction_that_failed(monkeypatch):
     """After 0.75 (everywhere) and 0.875 (from 0.625) fail, the halved step from 0.625 would end
     on 0.75 again: it is halved once more (0.6875). The last fraction, 1, is aimed at again
     after it failed (test_continuation_halves_a_failed_step_and_goes_on)."""
-    tried, ds = _tries(monkeypatch, lambda f, last: abs(f - 0.75) < 1e-9 or (
+    ds, calls = _continue(monkeypatch, lambda f, last: abs(f - 0.75) < 1e-9 or (
         abs(f - 0.875) < 1e-9 and abs(last - 0.625) < 1e-9))
     assert ds.attrs["converged"] == 1
-    assert tried == [0.25, 0.5, 0.75, 0.625, 0.875, 0.6875, 0.8125, 1.0]
+    assert [c[0] for c in calls] == [0.25, 0.5, 0.75, 0.625, 0.875, 0.6875, 0.8125, 1.0]

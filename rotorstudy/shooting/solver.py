@@ -199,7 +199,9 @@ class MultipleShooting:
         """``even`` or ``odd``: the parity of the number of negative directions of the second
         variation at the extremal Z, from the sign of det M (exact blocks) at Z against its
         sign at the impulsive guess, the trim, where the problem is the linear-quadratic one of
-        the linearisation (index 0); ``singular`` if either determinant is zero.
+        the linearisation (index 0); ``singular`` if either determinant is zero or
+        either set of blocks is not finite (measured: M3's hover turn at its trim, NS200-NI4,
+        from segment 32 on; not investigated).
 
         Why: along a family of extremals the index of the second variation changes only where
         the linearised boundary-value problem, and so M, is singular (Morse's index theorem:
